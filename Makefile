@@ -1,0 +1,46 @@
+# ros_heavyhaul: two commands.
+#   make run   set everything up on first use, then run the default scenario through the node graph
+#   make test  set up the same way if needed, then run the whole test suite
+# Everything is installed into .venv by this file; later runs reuse it.
+
+PYTHON3 ?= python3
+VENV    := .venv
+PY      := $(VENV)/bin/python
+BUILD   := build/msg_defs
+DEPS_STAMP := $(VENV)/.deps-installed
+MSGS_STAMP := $(VENV)/.msgs-installed
+SCENARIO ?= scenarios/validation_50kpa.yaml
+ARGS ?=
+
+.PHONY: run test setup bench clean
+
+run: setup
+	$(VENV)/bin/heavyhaul run $(SCENARIO) $(ARGS)
+
+test: setup
+	$(PY) -m pytest -q tests $(ARGS)
+
+setup: $(MSGS_STAMP)
+
+$(DEPS_STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON3) -m venv $(VENV)
+	$(PY) -m pip install --disable-pip-version-check -q -e '.[ros,msgbuild,dev]'
+	touch $@
+
+# heavyhaul_msgs is built with CMake + ament from the venv's own ROS 2 wheels and installed into the venv,
+# where rclpy finds it with no further environment (shared/docs/ros2_on_pip.md).
+$(MSGS_STAMP): $(DEPS_STAMP) msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg)
+	rm -rf $(BUILD)
+	. $(VENV)/bin/activate && export AMENT_PREFIX_PATH=$$VIRTUAL_ENV CMAKE_PREFIX_PATH=$$VIRTUAL_ENV && \
+	  cmake -S msg_defs -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$$VIRTUAL_ENV -DBUILD_TESTING=OFF \
+	        -DPython3_EXECUTABLE=$$VIRTUAL_ENV/bin/python > $(BUILD).log 2>&1 && \
+	  cmake --build $(BUILD) -j2 >> $(BUILD).log 2>&1 && \
+	  cmake --install $(BUILD) >> $(BUILD).log 2>&1 || { tail -40 $(BUILD).log; exit 1; }
+	$(PY) -c "import heavyhaul_msgs.msg"
+	touch $@
+
+bench: setup
+	$(PY) benchmarks/bench_inproc.py
+
+clean:
+	rm -rf build $(VENV) .pytest_cache

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>heavyhaul_msgs</name>
+  <version>0.1.0</version>
+  <description>Interfaces of the ros_heavyhaul simulator: driver commands, lockstep handshake,
+    brake sub-model boundary states, per-wagon brake states, locomotive/EOT states, train state.</description>
+  <maintainer email="dev@ros-heavyhaul.invalid">ros_heavyhaul developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <depend>std_msgs</depend>
+  <depend>builtin_interfaces</depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
