@@ -30,7 +30,7 @@ $(DEPS_STAMP): pyproject.toml
 # heavyhaul_msgs is built with CMake + ament from the venv's own ROS 2 wheels and installed into the venv,
 # where rclpy finds it with no further environment (shared/docs/ros2_on_pip.md).
 $(MSGS_STAMP): $(DEPS_STAMP) msg_defs/CMakeLists.txt msg_defs/package.xml $(wildcard msg_defs/msg/*.msg)
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) && mkdir -p build
 	. $(VENV)/bin/activate && export AMENT_PREFIX_PATH=$$VIRTUAL_ENV CMAKE_PREFIX_PATH=$$VIRTUAL_ENV && \
 	  cmake -S msg_defs -B $(BUILD) -DCMAKE_INSTALL_PREFIX=$$VIRTUAL_ENV -DBUILD_TESTING=OFF \
 	        -DPython3_EXECUTABLE=$$VIRTUAL_ENV/bin/python > $(BUILD).log 2>&1 && \

@@ -1,0 +1,58 @@
+"""Driver commands, as the physics core sees them, and a radio/action delay line for them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+
+class Handle(IntEnum):
+    """DK-2 handle positions; the values are those of heavyhaul_msgs/DriverCommand.HANDLE_*."""
+
+    RELEASE = 0
+    SERVICE = 1
+    LAP = 2
+    EMERGENCY = 3
+
+    @classmethod
+    def parse(cls, name: str) -> "Handle":
+        try:
+            return cls[name.strip().upper()]
+        except KeyError:
+            raise ValueError(f"unknown handle {name!r}; one of {[h.name.lower() for h in cls]}") from None
+
+
+@dataclass(frozen=True)
+class Command:
+    handle: Handle = Handle.RELEASE
+    reduction_pa: float = 0.0              # service reduction below the set pressure (a difference) [Pa]
+    traction_demand: float = 0.0           # 0..1
+    electric_brake_demand: float = 0.0     # 0..1
+
+
+class DelayLine:
+    """Holds a command history and answers what was in force ``delay_ns`` ago (integer nanoseconds)."""
+
+    def __init__(self, delay_ns: int, initial: Command):
+        self.delay_ns = int(delay_ns)
+        self._history: list[tuple[int, Command]] = [(-(2 ** 62), initial)]
+
+    def push(self, t_ns: int, command: Command) -> None:
+        if command != self._history[-1][1]:
+            self._history.append((int(t_ns), command))
+
+    def at(self, t_ns: int) -> Command:
+        """The command issued at or before t_ns - delay_ns."""
+        t_seen = t_ns - self.delay_ns
+        for t_issue, cmd in reversed(self._history):
+            if t_issue <= t_seen:
+                return cmd
+        return self._history[0][1]
+
+    def changed_at(self, t_ns: int) -> int:
+        """Sim time at which the command in force at t_ns became effective (issue time + delay)."""
+        t_seen = t_ns - self.delay_ns
+        for t_issue, _ in reversed(self._history):
+            if t_issue <= t_seen:
+                return t_issue + self.delay_ns
+        return self._history[0][0]

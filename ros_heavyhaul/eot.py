@@ -1,0 +1,72 @@
+"""Controllable end-of-train device and tail charging device.
+
+The EOT repeats the lead's brake command after its action delay: in SERVICE it exhausts the tail of the
+pipe down to the commanded pipe pressure (set pressure less the reduction), in EMERGENCY it opens fully,
+otherwise it is closed. The tail charger (if fitted) feeds the tail in RELEASE towards the set pressure,
+charging only. Both are represented by effective areas that the last brake sub-model integrates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .brake_submodel import RelayValve
+from .commands import Command, DelayLine, Handle
+from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, EotParams, OrificeParams, area_of
+
+
+@dataclass
+class EotOutput:
+    vehicle: int                           # 1-based
+    exhaust_target_pa: float               # gauge: the EOT exhausts while the tail is above this
+    exhaust_area_m2: float                 # Cd x area when fully open; 0 = closed
+    charger_target_pa: float               # gauge: the charger feeds while the tail is below this
+    charger_supply_pressure_pa: float      # absolute
+    charger_supply_temperature_k: float
+    charger_area_m2: float                 # Cd x area when fully open; 0 = inactive
+    exhaust_open: bool
+    charger_active: bool
+
+    def relays(self, deadband_pa: float, full_open_pa: float) -> list[RelayValve]:
+        out = []
+        if self.exhaust_area_m2 > 0.0:
+            out.append(RelayValve(target_gauge_pa=self.exhaust_target_pa, exhaust_area_m2=self.exhaust_area_m2,
+                                  deadband_pa=deadband_pa, full_open_pa=full_open_pa))
+        if self.charger_area_m2 > 0.0:
+            out.append(RelayValve(target_gauge_pa=self.charger_target_pa,
+                                  supply_pressure_pa=self.charger_supply_pressure_pa,
+                                  supply_temperature_k=self.charger_supply_temperature_k,
+                                  charge_area_m2=self.charger_area_m2,
+                                  deadband_pa=deadband_pa, full_open_pa=full_open_pa))
+        return out
+
+
+class EotDevice:
+    def __init__(self, vehicle: int, delay_ns: int, charger_fitted: bool, ep: EotParams, op: OrificeParams, *,
+                 set_pressure_pa: float, charger_delay_ns: int):
+        self.vehicle = vehicle
+        self.ep = ep
+        self.cd = op.discharge_coefficient
+        self.set_pa = set_pressure_pa
+        self.charger_fitted = charger_fitted
+        self.line = DelayLine(delay_ns, Command())
+        self.charger_line = DelayLine(charger_delay_ns, Command())
+
+    def step(self, t_ns: int, command: Command) -> EotOutput:
+        self.line.push(t_ns, command)
+        self.charger_line.push(t_ns, command)
+        cmd = self.line.at(t_ns)
+        exhaust_area, target = 0.0, 0.0
+        if cmd.handle == Handle.SERVICE:
+            exhaust_area, target = self.cd * area_of(self.ep.exhaust_d_m), self.set_pa - cmd.reduction_pa
+        elif cmd.handle == Handle.EMERGENCY:
+            exhaust_area, target = self.cd * area_of(self.ep.exhaust_d_m), -1e9
+        charger_area = 0.0
+        if self.charger_fitted and self.charger_line.at(t_ns).handle == Handle.RELEASE:
+            charger_area = self.cd * area_of(self.ep.charger_d_m)
+        return EotOutput(
+            vehicle=self.vehicle, exhaust_target_pa=target, exhaust_area_m2=exhaust_area,
+            charger_target_pa=self.set_pa,
+            charger_supply_pressure_pa=self.ep.charger_supply_gauge_pa + ATMOSPHERE_ABS_PA,
+            charger_supply_temperature_k=AMBIENT_K, charger_area_m2=charger_area,
+            exhaust_open=exhaust_area > 0.0, charger_active=charger_area > 0.0)

@@ -1,0 +1,227 @@
+"""Every assumed physical value of the simulator, with its source or reasoning.
+
+SI units throughout; the unit is in every name. Pressures named ``*_gauge_pa`` are gauge, ``*_abs_pa``
+absolute. Sources:
+
+- [S]  the study (shared/docs/system.md, its appendix table for the 120-1 valve and wagon brake).
+- [B]  the LTD benchmark (shared/docs/ltd_benchmark.md), Spiryagin et al., VSD 55(4), 2017.
+- [TB] Chinese standards: TB/T 1492-2017 (single-car test), TB/T 1407 (traction calculation rules).
+- [H]  engineering handbooks: ISO 6358 / standard compressible nozzle flow; Blasius and Hagen-Poiseuille
+       friction; Reynolds analogy for wall heat transfer.
+- [A]  our own assumption, with the reasoning next to it.
+
+Nothing here is tuned to match the study's results (system.md §6).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+# ---------------------------------------------------------------- air
+R_AIR_J_KGK = 287.05          # [H] specific gas constant of dry air
+GAMMA_AIR = 1.4               # [H] ratio of specific heats
+CP_AIR_J_KGK = GAMMA_AIR * R_AIR_J_KGK / (GAMMA_AIR - 1.0)
+CV_AIR_J_KGK = R_AIR_J_KGK / (GAMMA_AIR - 1.0)
+MU_AIR_PA_S = 1.81e-5         # [H] dynamic viscosity at 293 K
+ATMOSPHERE_ABS_PA = 101325.0  # [A] standard atmosphere; gauge pressures are relative to it
+AMBIENT_K = 293.15            # [S] brake pipe set temperature, also taken as wall and ambient temperature
+GRAVITY_M_S2 = 9.81
+
+
+@dataclass(frozen=True)
+class PipeParams:
+    """Brake pipe (main pipe plus hoses) of the whole train."""
+
+    inner_diameter_m: float = 0.032     # [S]/[A] not given by the study; 1 1/4 in nominal, common freight value
+    cell_target_m: float = 2.0          # [A] target cell length; ~6 cells per 12 m wagon. CFL at 1 ms: 0.18
+    roughness_m: float = 1.5e-5         # [H] drawn steel tube (used only to bound friction from below)
+    heat_transfer_min_w_m2k: float = 5.0  # [H] natural-convection floor of the wall heat transfer
+    branch_diameter_m: float = 0.025    # [S] branch pipes are 25 mm (valve side); tee branch taken alike
+    branch_length_m: float = 1.0        # [A] tee to control valve; adds A*L of volume to the tee's cell
+    order: int = 2                      # [A] 2 = MUSCL (minmod) + Heun; 1 = first-order Rusanov
+
+
+@dataclass(frozen=True)
+class OrificeParams:
+    discharge_coefficient: float = 0.8   # [H] sharp-edged orifice in compressible flow, typical 0.6-0.85
+    linear_pressure_ratio: float = 0.995  # [A] below this pressure difference the law is linearised (laminar)
+
+
+@dataclass(frozen=True)
+class ControlValveParams:
+    """120-1 control valve and the wagon's reservoirs and brake cylinder."""
+
+    # main piston [S]
+    piston_diameter_m: float = 0.110
+    piston_mass_kg: float = 0.9
+    piston_static_friction_n: float = 7.5
+    piston_viscous_damping_n_s_m: float = 2500.0
+    piston_acceleration_damping_n_s2_m2: float = 9000.0   # [S] taken as a quadratic (v|v|) damping
+    slide_valve_static_friction_n: float = 65.0
+    stabilizing_spring_preload_n: float = 110.0
+    stabilizing_spring_n_m: float = 5000.0
+    deceleration_spring_preload_n: float = 13.0
+    deceleration_spring_n_m: float = 1500.0
+    # piston positions, measured from the release/charge position, positive towards service [A]:
+    # the study's appendix gives no port timing; these are chosen so that the sequence
+    # release -> quick service I -> quick service II -> service happens in that order over the travel.
+    travel_service_max_m: float = 0.008
+    stabilizing_travel_m: float = 0.0015     # [A] the stabilizing rod acts only near the release position
+    graduating_travel_m: float = 0.0015      # [A] lost motion between piston (graduating valve) and slide valve
+    travel_release_min_m: float = -0.003     # accelerated-release position, against the deceleration spring
+    port_ramp_m: float = 0.0005              # opening of a port over this much travel
+    x_release_close_m: float = 0.001         # charging and BC exhaust close beyond this
+    x_quick1_open_m: float = 0.0015          # QS stage I (BP -> QS chamber) opens
+    x_quick1_close_m: float = 0.0035         # ... and closes when the slide valve reaches service
+    x_quick2_open_m: float = 0.0035          # QS stage II (BP -> BC) opens
+    x_service_open_m: float = 0.0050         # AR -> BC service port opens
+    x_accel_release_m: float = -0.0015       # accelerated release acts beyond this (towards release)
+    # volumes [S]
+    aux_reservoir_m3: float = 0.040
+    accel_release_reservoir_m3: float = 0.011
+    quick_service_chamber_m3: float = 0.0006
+    z3_chamber_m3: float = 65e-6
+    # brake cylinder [S], dead volume [A]
+    bc_diameter_m: float = 0.254
+    bc_stroke_m: float = 0.155
+    bc_piston_friction_n: float = 760.0
+    bc_release_spring_n_m: float = 5330.0
+    bc_release_spring_preload_n: float = 1013.0
+    bc_dead_volume_m3: float = 0.0012        # [A] clearance volume at the release stop
+    bc_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 2.5   # [S] 25 mm x 2.5 m valve-BC branch pipe
+    ar_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 1.5   # [S] 25 mm x 1.5 m
+    arr_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 0.5  # [S] 25 mm x 0.5 m
+    # orifices and chokes (diameters) [A] unless marked: typical sizes of 120-type valves
+    charge_choke_d_m: float = 0.0016         # [A] BP -> AR charging (AR charges in ~ 2-3 min from empty)
+    arr_charge_choke_d_m: float = 0.0010     # [A] BP -> accelerated-release reservoir
+    quick1_d_m: float = 0.0029               # [S] orifice II taken as the first-stage quick-service feed
+    quick1_vent_d_m: float = 0.0008          # [A] QS chamber vent to atmosphere
+    quick2_d_m: float = 0.0020               # [A] second-stage quick service BP -> BC
+    quick2_cutoff_gauge_pa: float = 60e3     # [A] local-reduction valve closes at this BC pressure
+    service_d_m: float = 0.0030              # [A] AR -> BC service port
+    bc_exhaust_d_m: float = 0.0030           # [A] BC -> atmosphere in release
+    accel_release_d_m: float = 0.0030        # [A] ARR -> BP through the check valve in accelerated release
+    accel_release_min_bc_gauge_pa: float = 40e3  # [A] accelerated release needs BC air to hold its valve open
+    # emergency valve [A]: an emergency chamber follows BP through a choke; a BP fall fast enough to open a
+    # differential of emergency_trip_pa trips the valve (service rates do not)
+    emergency_chamber_m3: float = 0.0015
+    emergency_choke_d_m: float = 0.0010
+    emergency_trip_pa: float = 40e3
+    emergency_vent_d_m: float = 0.012
+    emergency_fast_d_m: float = 0.0050       # first stage BC fill
+    emergency_slow_d_m: float = 0.0015       # second stage BC fill
+    emergency_stage_gauge_pa: float = 135e3  # [S] fast stage to about 120-150 kPa
+    # thermal: reservoir air relaxes to the wall temperature with this time constant [A]
+    chamber_thermal_tau_s: float = 20.0
+
+    @property
+    def piston_area_m2(self) -> float:
+        return math.pi / 4 * self.piston_diameter_m ** 2
+
+    @property
+    def bc_area_m2(self) -> float:
+        return math.pi / 4 * self.bc_diameter_m ** 2
+
+
+@dataclass(frozen=True)
+class LocoValveParams:
+    """DK-2 brake valve: equalizing reservoir, relay valve, main reservoir."""
+
+    main_reservoir_gauge_pa: float = 900e3   # [S] about 900 kPa
+    service_rate_pa_s: float = 170e3 / 7.0   # [S] 600 -> 430 kPa in 6-8 s: 7 s taken
+    release_rate_pa_s: float = 100e3         # [A] ER recharge rate limit in release
+    relay_full_open_pa: float = 20e3         # [A] relay valve is fully open at this ER-BP difference
+    relay_deadband_pa: float = 1.0e3         # [A] relay valve holds within +-1 kPa
+    relay_charge_d_m: float = 0.012          # [A] relay valve supply port
+    relay_exhaust_d_m: float = 0.010         # [A] relay valve exhaust port
+    emergency_vent_d_m: float = 0.025        # [A] emergency position vents the pipe at the locomotive
+    min_reduction_pa: float = 50e3           # [S]
+    full_service_reduction_pa: float = 170e3  # [S]
+
+
+@dataclass(frozen=True)
+class EotParams:
+    exhaust_d_m: float = 0.010               # [A] EOT exhaust valve, comparable with the relay exhaust
+    charger_d_m: float = 0.008               # [A] tail charger feed
+    charger_supply_gauge_pa: float = 900e3   # [S] modelled in the study as a locomotive's charging function
+
+
+@dataclass(frozen=True)
+class VehicleType:
+    kind: str                       # "locomotive" | "wagon"
+    mass_kg: float
+    length_m: float
+    axles: int
+    has_control_valve: bool
+
+    @property
+    def axle_load_t(self) -> float:
+        return self.mass_kg / 1000.0 / self.axles
+
+
+C80 = VehicleType(kind="wagon", mass_kg=100e3, length_m=12.0, axles=4, has_control_valve=True)       # [S]
+HXD1 = VehicleType(kind="locomotive", mass_kg=200e3, length_m=35.222, axles=8, has_control_valve=False)  # [S]
+
+
+@dataclass(frozen=True)
+class DraftGearParams:
+    """C80 17-type coupler with MT-2 friction draft gear [S], curve shape [A]."""
+
+    slack_m: float = 0.0095               # [A] total free slack of a 17-type coupler pair (~9.5 mm)
+    travel_m: float = 0.083               # [S] MT-2 gear travel
+    max_force_n: float = 2.27e6           # [S] at most 2270 kN at full travel
+    preload_n: float = 100e3              # [A] initial gear preload (typical friction gear)
+    unloading_ratio: float = 0.2          # [A] >= 80 % absorption [S]: unloading curve at 20 % of loading
+    lock_stiffness_n_m: float = 5e8       # [A] stiff lock past full travel (coupler body)
+    transition_stiffness_n_m: float = 2e8  # [A] stick-slip transition between loading and unloading
+    damping_n_s_m: float = 2e5            # [A] small viscous term for numerical damping of the lock
+    gears_per_connection: int = 2         # [B]-style: one gear per vehicle end, in series
+
+
+@dataclass(frozen=True)
+class ResistanceParams:
+    """Basic running resistance w = a + b v + c v^2 [N/kN], v in km/h ([TB] TB/T 1407 style)."""
+
+    wagon_a: float = 0.92         # [TB] loaded heavy-haul wagon (roller bearings)
+    wagon_b: float = 0.0048
+    wagon_c: float = 0.000125
+    loco_a: float = 1.20          # [TB] HXD-type electric locomotive
+    loco_b: float = 0.0065
+    loco_c: float = 0.000279
+
+
+@dataclass(frozen=True)
+class LocoTractionParams:
+    """HXD1 traction and regenerative brake [S]."""
+
+    max_traction_n: float = 760e3
+    traction_power_w: float = 9.6e6
+    max_electric_brake_n: float = 461e3
+    electric_brake_power_w: float = 9.6e6      # [A] brake follows the power limit at high speed
+    demand_rate_per_s: float = 0.1             # [A] demand changes at most 10 %/s (notch lag)
+
+
+@dataclass(frozen=True)
+class WagonBrakeRigging:
+    """Air brake force from the cylinder: (p A - spring) * ratio * efficiency * mu(v)."""
+
+    rigging_ratio: float = 6.8     # [A] typical of C80 wagons with a 254 mm cylinder (total shoe force / piston force)
+    efficiency: float = 0.85       # [A] rigging efficiency
+    # composite shoe friction [A]: mu = k (v + 150)/(2v + 150) ... high-friction composite, [TB]-style law
+    mu_k: float = 0.41
+    mu_a: float = 150.0
+    mu_b: float = 2.0
+
+
+@dataclass(frozen=True)
+class BrakeSystemParams:
+    pipe: PipeParams = field(default_factory=PipeParams)
+    orifice: OrificeParams = field(default_factory=OrificeParams)
+    valve: ControlValveParams = field(default_factory=ControlValveParams)
+    loco_valve: LocoValveParams = field(default_factory=LocoValveParams)
+    eot: EotParams = field(default_factory=EotParams)
+
+
+def area_of(diameter_m: float) -> float:
+    return math.pi / 4.0 * diameter_m * diameter_m
