@@ -97,7 +97,8 @@ class ControlValveParams:
     arr_charge_choke_d_m: float = 0.0010     # [A] BP -> accelerated-release reservoir
     quick1_d_m: float = 0.0029               # [S] orifice II taken as the first-stage quick-service feed
     quick1_vent_d_m: float = 0.0008          # [A] QS chamber vent to atmosphere
-    quick2_d_m: float = 0.0020               # [A] second-stage quick service BP -> BC
+    quick2_d_m: float = 0.0010               # [A] second-stage quick service BP -> BC: a restricted path (the
+                                             #     BC stroke swallows ~1.4 m^3 kPa; a large path over-reduces the pipe locally)
     quick2_cutoff_gauge_pa: float = 60e3     # [A] local-reduction valve closes at this BC pressure
     service_d_m: float = 0.0030              # [A] AR -> BC service port
     bc_exhaust_d_m: float = 0.0030           # [A] BC -> atmosphere in release

@@ -1,7 +1,7 @@
 # Per-wagon brake states of one brake sub-model at the end of a round, plus its boundary and port states.
 # Wagons are numbered 1..216 from the front (locomotives not counted); element j is wagon first_wagon + j.
 std_msgs/Header header          # stamp: simulation time at the end of the round
-uint64 step                     # round index k [-]
+uint64 step                     # state index s: the state at t = s * dt_ns [-]
 uint16 submodel                 # sub-model index, 1-based from the front [-]
 uint32 first_wagon              # wagon number of element 0, 1-based [-]
 float64[] brake_pipe_pa         # brake-pipe pressure at each wagon's tee, gauge [Pa]

@@ -1,7 +1,7 @@
 # Longitudinal state of the train at the end of a round. Vehicle 1 = lead locomotive; coupler n is the
 # connection at the rear of vehicle n (n = 1..vehicles-1). Tension positive in coupler_force_n.
 std_msgs/Header header          # stamp: simulation time at the end of the round
-uint64 step                     # round index k [-]
+uint64 step                     # state index s: the state at t = s * dt_ns [-]
 float64[] position_m            # position of each vehicle's front along the line, increasing forward [m]
 float64[] speed_m_s             # speed of each vehicle, positive forward [m/s]
 float64[] coupler_force_n       # force in each coupler, tension positive, compression negative [N]

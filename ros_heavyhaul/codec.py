@@ -1,0 +1,159 @@
+"""Conversion between the physics core's outputs and heavyhaul_msgs messages, for any message backend.
+
+The same functions serve the rclpy nodes (classes from ``heavyhaul_msgs.msg``) and the in-process run and
+the bag reader (classes from a rosbags typestore): a backend is a mapping from the short type name
+("BrakeStates", "Header", "Time", ...) to a class taking keyword arguments, and messages are read by
+attribute. Topic names and types live here too, so nodes, recorder and report agree.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from .brake_submodel import Boundary, BrakeOutput, RelayValve
+from .commands import Command, Handle
+from .dynamics import TrainOutput
+from .eot import EotOutput
+from .loco_valve import LocoValveOutput
+
+Types = Mapping[str, Callable[..., Any]]
+
+PKG = "heavyhaul_msgs"
+TOPICS: dict[str, str] = {             # topic -> message type (short name; package heavyhaul_msgs unless noted)
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/lockstep/step": "Step",
+    "/lockstep/done": "StepDone",
+    "/driver_command": "DriverCommand",        # commands from users (heavyhaul brake), as received
+    "/lockstep/command": "DriverCommand",      # the command in force, stamped with the round it took effect
+    "/brake/states": "BrakeStates",
+    "/loco/state": "LocoState",
+    "/eot/state": "EotState",
+    "/train/state": "TrainState",
+}
+
+
+def full_type(short: str) -> str:
+    return short if "/" in short else f"{PKG}/msg/{short}"
+
+
+def header(types: Types, t_ns: int) -> Any:
+    sec, nsec = divmod(int(t_ns), 1_000_000_000)
+    return types["Header"](stamp=types["Time"](sec=sec, nanosec=nsec), frame_id="")
+
+
+def stamp_ns(msg: Any) -> int:
+    st = msg.header.stamp
+    return int(st.sec) * 1_000_000_000 + int(st.nanosec)
+
+
+def _f64(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _i64(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
+# ---------------------------------------------------------------- commands
+def command_msg(types: Types, cmd: Command, t_ns: int) -> Any:
+    return types["DriverCommand"](
+        header=header(types, t_ns), handle=int(cmd.handle), reduction_kpa=float(cmd.reduction_pa / 1e3),
+        traction_demand=float(cmd.traction_demand), electric_brake_demand=float(cmd.electric_brake_demand))
+
+
+def command_from(msg: Any) -> Command:
+    return Command(handle=Handle(int(msg.handle)), reduction_pa=float(msg.reduction_kpa) * 1e3,
+                   traction_demand=float(msg.traction_demand), electric_brake_demand=float(msg.electric_brake_demand))
+
+
+def step_msg(types: Types, step: int, t_ns: int, dt_ns: int, cmd: Command, stop: bool = False) -> Any:
+    return types["Step"](header=header(types, t_ns), step=step, t_ns=t_ns, dt_ns=dt_ns,
+                         command=command_msg(types, cmd, t_ns), stop=stop)
+
+
+def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wait_s: float) -> Any:
+    return types["StepDone"](header=header(types, t_ns), step=step, node=node, compute_s=compute_s, wait_s=wait_s)
+
+
+# ---------------------------------------------------------------- brake
+def brake_msg(types: Types, out: BrakeOutput, t_ns: int) -> Any:
+    bnds = [types["BoundaryState"](interface=b.interface, pressure_pa=b.pressure_pa, temperature_k=b.temperature_k,
+                                   velocity_m_s=b.velocity_m_s, mass_flux_kg=b.mass_flux_kg) for b in out.boundaries]
+    return types["BrakeStates"](
+        header=header(types, t_ns), step=out.step, submodel=out.submodel, first_wagon=out.first_wagon,
+        brake_pipe_pa=_f64(out.brake_pipe_pa), aux_reservoir_pa=_f64(out.aux_reservoir_pa),
+        brake_cylinder_pa=_f64(out.brake_cylinder_pa), brake_cylinder_max_pa=_f64(out.brake_cylinder_max_pa),
+        brake_start_ns=_i64(out.brake_start_ns), release_start_ns=_i64(out.release_start_ns),
+        boundaries=bnds, port_vehicle=np.asarray(out.port_vehicle, dtype=np.uint16),
+        port_pressure_pa=_f64(out.port_pressure_pa), port_temperature_k=_f64(out.port_temperature_k),
+        air_mass_kg=float(out.air_mass_kg), air_mass_out_kg=float(out.air_mass_out_kg))
+
+
+def boundaries_from(msg: Any) -> list[Boundary]:
+    return [Boundary(int(b.interface), float(b.pressure_pa), float(b.temperature_k), float(b.velocity_m_s),
+                     float(b.mass_flux_kg)) for b in msg.boundaries]
+
+
+# ---------------------------------------------------------------- locomotives
+def loco_msg(types: Types, out: LocoValveOutput, step: int, t_ns: int) -> Any:
+    return types["LocoState"](
+        header=header(types, t_ns), step=step, vehicle=np.asarray(out.vehicle, dtype=np.uint16),
+        equalizing_reservoir_pa=_f64(out.equalizing_reservoir_pa), supply_pressure_pa=_f64(out.supply_pressure_pa),
+        supply_temperature_k=_f64(out.supply_temperature_k), charge_area_m2=_f64(out.charge_area_m2),
+        exhaust_area_m2=_f64(out.exhaust_area_m2), vent_area_m2=_f64(out.vent_area_m2),
+        handle=np.asarray(out.handle, dtype=np.uint8), traction_demand=_f64(out.traction_demand),
+        electric_brake_demand=_f64(out.electric_brake_demand))
+
+
+def loco_from(msg: Any) -> LocoValveOutput:
+    return LocoValveOutput(
+        vehicle=[int(v) for v in msg.vehicle], equalizing_reservoir_pa=_f64(msg.equalizing_reservoir_pa),
+        supply_pressure_pa=_f64(msg.supply_pressure_pa), supply_temperature_k=_f64(msg.supply_temperature_k),
+        charge_area_m2=_f64(msg.charge_area_m2), exhaust_area_m2=_f64(msg.exhaust_area_m2),
+        vent_area_m2=_f64(msg.vent_area_m2), handle=[int(h) for h in msg.handle],
+        traction_demand=_f64(msg.traction_demand), electric_brake_demand=_f64(msg.electric_brake_demand))
+
+
+# ---------------------------------------------------------------- EOT
+def eot_msg(types: Types, out: EotOutput, step: int, t_ns: int) -> Any:
+    return types["EotState"](
+        header=header(types, t_ns), step=step, vehicle=out.vehicle, exhaust_target_pa=out.exhaust_target_pa,
+        exhaust_area_m2=out.exhaust_area_m2, charger_target_pa=out.charger_target_pa,
+        charger_supply_pressure_pa=out.charger_supply_pressure_pa,
+        charger_supply_temperature_k=out.charger_supply_temperature_k, charger_area_m2=out.charger_area_m2,
+        exhaust_open=bool(out.exhaust_open), charger_active=bool(out.charger_active))
+
+
+def eot_from(msg: Any) -> EotOutput:
+    return EotOutput(
+        vehicle=int(msg.vehicle), exhaust_target_pa=float(msg.exhaust_target_pa),
+        exhaust_area_m2=float(msg.exhaust_area_m2), charger_target_pa=float(msg.charger_target_pa),
+        charger_supply_pressure_pa=float(msg.charger_supply_pressure_pa),
+        charger_supply_temperature_k=float(msg.charger_supply_temperature_k),
+        charger_area_m2=float(msg.charger_area_m2), exhaust_open=bool(msg.exhaust_open),
+        charger_active=bool(msg.charger_active))
+
+
+# ---------------------------------------------------------------- train
+def train_msg(types: Types, out: TrainOutput, t_ns: int) -> Any:
+    return types["TrainState"](
+        header=header(types, t_ns), step=out.step, position_m=_f64(out.position_m), speed_m_s=_f64(out.speed_m_s),
+        coupler_force_n=_f64(out.coupler_force_n), coupler_deflection_m=_f64(out.coupler_deflection_m),
+        max_tension_n=_f64(out.max_tension_n), max_compression_n=_f64(out.max_compression_n),
+        max_tension_t_ns=_i64(out.max_tension_t_ns), max_compression_t_ns=_i64(out.max_compression_t_ns),
+        brake_force_n=_f64(out.brake_force_n), traction_force_n=_f64(out.traction_force_n),
+        work_traction_j=float(out.work_traction_j), dissipated_resistance_j=float(out.dissipated_resistance_j),
+        dissipated_draft_gear_j=float(out.dissipated_draft_gear_j))
+
+
+def relays_for(vehicle: int, loco: LocoValveOutput | None, eot: EotOutput | None, deadband_pa: float,
+               full_open_pa: float) -> list[RelayValve]:
+    """The valves acting at the pipe port of ``vehicle`` (1-based) given the device outputs."""
+    relays: list[RelayValve] = []
+    if loco is not None and vehicle in loco.vehicle:
+        relays.append(loco.relay(loco.vehicle.index(vehicle), deadband_pa, full_open_pa))
+    if eot is not None and vehicle == eot.vehicle:
+        relays.extend(eot.relays(deadband_pa, full_open_pa))
+    return relays

@@ -1,0 +1,83 @@
+"""Connection model: free slack plus friction draft gears with loading/unloading hysteresis.
+
+Deflection ``e`` of a connection is the change of the distance between the two vehicles' coupling faces,
+extension (draft) positive. Inside the free slack (|e| <= slack/2) the force is zero. Beyond it the gears
+deflect, ``d = (|e| - slack/2) / gears`` each (gears in series carry the same force). The force magnitude
+G follows the transition law (stick-slip with a high transitional stiffness, after Cole's published
+choice): G moves with ``k_t * delta(d)`` from its previous value and is clamped between the unloading
+curve U(d) and the loading curve L(d). So a gear being compressed climbs at k_t to the loading curve and
+follows it; reversing, it drops at k_t to the unloading curve and follows that. Past full travel both
+curves continue as a stiff lock (the coupler body). A small viscous term damps the lock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GearCurve:
+    """Loading and unloading force of one gear against its deflection (tables, N against m)."""
+
+    deflection_m: np.ndarray
+    loading_n: np.ndarray
+    unloading_n: np.ndarray
+    lock_stiffness_n_m: float
+
+    @property
+    def travel_m(self) -> float:
+        return float(self.deflection_m[-1])
+
+    def loading(self, d_m: np.ndarray) -> np.ndarray:
+        return self._curve(d_m, self.loading_n)
+
+    def unloading(self, d_m: np.ndarray) -> np.ndarray:
+        return self._curve(d_m, self.unloading_n)
+
+    def _curve(self, d_m, table):
+        beyond = np.maximum(d_m - self.travel_m, 0.0)
+        return np.interp(d_m, self.deflection_m, table) + self.lock_stiffness_n_m * beyond
+
+    @classmethod
+    def power_law(cls, *, preload_n: float, max_force_n: float, travel_m: float, unloading_ratio: float,
+                  lock_stiffness_n_m: float, exponent: float = 2.0, points: int = 41) -> "GearCurve":
+        """A friction-gear curve rising from the preload to max_force at full travel as (d/travel)^exponent."""
+        d = np.linspace(0.0, travel_m, points)
+        load = preload_n + (max_force_n - preload_n) * (d / travel_m) ** exponent
+        load[0] = 0.0                     # no force at zero deflection; the preload acts once the gear moves
+        return cls(d, load, unloading_ratio * load, lock_stiffness_n_m)
+
+
+class Connections:
+    """All connections of a train (vectorised): slack, gears, hysteresis state, per-step extremes."""
+
+    def __init__(self, slack_m: np.ndarray, curve: GearCurve, *, gears: int, transition_stiffness_n_m: float,
+                 damping_n_s_m: float):
+        self.slack_half_m = 0.5 * np.asarray(slack_m, dtype=float)
+        self.curve = curve
+        self.gears = gears
+        self.k_t = transition_stiffness_n_m
+        self.c = damping_n_s_m
+        n = self.slack_half_m.size
+        self.g_n = np.zeros(n)            # force magnitude carried by the gears (hysteresis state)
+        self.d_prev_m = np.zeros(n)       # gear deflection at the last committed step
+        self.sign_prev = np.zeros(n)
+
+    def force(self, e_m: np.ndarray, e_dot_m_s: np.ndarray, commit: bool) -> np.ndarray:
+        """Connection force, tension positive. ``commit`` stores the hysteresis state (end of a step)."""
+        mag = np.abs(e_m)
+        sign = np.sign(e_m)
+        d = np.maximum(mag - self.slack_half_m, 0.0) / self.gears
+        engaged = d > 0.0
+        # a change of side passes through the slack: the gears start unloaded
+        g0 = np.where(sign == self.sign_prev, self.g_n, 0.0)
+        d0 = np.where(sign == self.sign_prev, self.d_prev_m, 0.0)
+        g = np.clip(g0 + self.k_t * (d - d0), self.curve.unloading(d), self.curve.loading(d))
+        g = np.where(engaged, g, 0.0)
+        lock = d > self.curve.travel_m
+        f = sign * g + np.where(engaged, self.c * e_dot_m_s, 0.0) * np.where(lock, 1.0, 0.1)
+        if commit:
+            self.g_n, self.d_prev_m, self.sign_prev = g, d, np.where(engaged, sign, 0.0)
+        return f

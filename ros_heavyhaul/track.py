@@ -1,0 +1,39 @@
+"""Track profile: grade (piecewise constant) and curvature (transition - arc - transition) against position."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Curve:
+    start_m: float
+    radius_m: float            # signed: the sign is the direction; resistance uses |1/R|
+    transition_m: float
+    arc_m: float
+
+
+@dataclass(frozen=True)
+class Track:
+    grade_start_m: np.ndarray = field(default_factory=lambda: np.array([0.0]))
+    grade_percent: np.ndarray = field(default_factory=lambda: np.array([0.0]))   # rise positive
+    curves: tuple[Curve, ...] = ()
+
+    def grade_at(self, position_m: np.ndarray) -> np.ndarray:
+        """Grade in percent at each position; level before the first point, last value beyond the end."""
+        idx = np.searchsorted(self.grade_start_m, position_m, side="right") - 1
+        g = self.grade_percent[np.clip(idx, 0, None)]
+        return np.where(idx < 0, 0.0, g)
+
+    def curvature_at(self, position_m: np.ndarray) -> np.ndarray:
+        """|1/R| [1/m], ramping linearly over each transition."""
+        k = np.zeros_like(np.asarray(position_m, dtype=float))
+        for c in self.curves:
+            s = position_m - c.start_m
+            full = 1.0 / abs(c.radius_m)
+            ramp_in = np.clip(s / c.transition_m, 0.0, 1.0)
+            ramp_out = np.clip((c.transition_m * 2 + c.arc_m - s) / c.transition_m, 0.0, 1.0)
+            k = k + full * np.minimum(ramp_in, ramp_out) * ((s > 0) & (s < 2 * c.transition_m + c.arc_m))
+        return k
