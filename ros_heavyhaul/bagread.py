@@ -52,12 +52,13 @@ def read_run(path: str | Path) -> RunData:
         train_rows = []
         for conn, t_ns, raw in reader.messages():
             topic = conn.topic
-            if topic not in ("/lockstep/command", "/brake/states", "/train/state", "/lockstep/done"):
+            is_brake = topic.startswith("/brake/") and topic.endswith("/states")
+            if not is_brake and topic not in ("/lockstep/command", "/train/state", "/lockstep/done"):
                 continue
             msg = store.deserialize_cdr(raw, conn.msgtype)
             if topic == "/lockstep/command":
                 data.commands.append((t_ns, int(msg.handle), float(msg.reduction_kpa)))
-            elif topic == "/brake/states":
+            elif is_brake:
                 brake_rows.setdefault(t_ns, {})[int(msg.submodel)] = msg
             elif topic == "/train/state":
                 train_rows.append((t_ns, msg))

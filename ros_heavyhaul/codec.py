@@ -3,7 +3,7 @@
 The same functions serve the rclpy nodes (classes from ``heavyhaul_msgs.msg``) and the in-process run and
 the bag reader (classes from a rosbags typestore): a backend is a mapping from the short type name
 ("BrakeStates", "Header", "Time", ...) to a class taking keyword arguments, and messages are read by
-attribute. Topic names and types live here too, so nodes, recorder and report agree.
+attribute. Topic names and types are in ``graph_plan``.
 """
 
 from __future__ import annotations
@@ -21,17 +21,6 @@ from .loco_valve import LocoValveOutput
 Types = Mapping[str, Callable[..., Any]]
 
 PKG = "heavyhaul_msgs"
-TOPICS: dict[str, str] = {             # topic -> message type (short name; package heavyhaul_msgs unless noted)
-    "/clock": "rosgraph_msgs/msg/Clock",
-    "/lockstep/step": "Step",
-    "/lockstep/done": "StepDone",
-    "/driver_command": "DriverCommand",        # commands from users (heavyhaul brake), as received
-    "/lockstep/command": "DriverCommand",      # the command in force, stamped with the round it took effect
-    "/brake/states": "BrakeStates",
-    "/loco/state": "LocoState",
-    "/eot/state": "EotState",
-    "/train/state": "TrainState",
-}
 
 
 def full_type(short: str) -> str:
@@ -48,12 +37,18 @@ def stamp_ns(msg: Any) -> int:
     return int(st.sec) * 1_000_000_000 + int(st.nanosec)
 
 
+_DTYPES = {"f64": np.float64, "i64": np.int64, "u16": np.uint16, "u8": np.uint8}
+
+
 def _f64(a) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
-def _i64(a) -> np.ndarray:
-    return np.ascontiguousarray(a, dtype=np.int64)
+def arr(types: Types, kind: str, a) -> Any:
+    """An array field for the backend: numpy for rosbags, or the backend's own converter (``_array``)."""
+    a = np.ascontiguousarray(a, dtype=_DTYPES[kind])
+    conv = types.get("_array")
+    return conv(kind, a) if conv else a
 
 
 # ---------------------------------------------------------------- commands
@@ -68,9 +63,10 @@ def command_from(msg: Any) -> Command:
                    traction_demand=float(msg.traction_demand), electric_brake_demand=float(msg.electric_brake_demand))
 
 
-def step_msg(types: Types, step: int, t_ns: int, dt_ns: int, cmd: Command, stop: bool = False) -> Any:
+def step_msg(types: Types, step: int, t_ns: int, dt_ns: int, cmd: Command, stop: bool = False,
+             status: str = "") -> Any:
     return types["Step"](header=header(types, t_ns), step=step, t_ns=t_ns, dt_ns=dt_ns,
-                         command=command_msg(types, cmd, t_ns), stop=stop)
+                         command=command_msg(types, cmd, t_ns), stop=stop, status=status)
 
 
 def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wait_s: float) -> Any:
@@ -83,11 +79,11 @@ def brake_msg(types: Types, out: BrakeOutput, t_ns: int) -> Any:
                                    velocity_m_s=b.velocity_m_s, mass_flux_kg=b.mass_flux_kg) for b in out.boundaries]
     return types["BrakeStates"](
         header=header(types, t_ns), step=out.step, submodel=out.submodel, first_wagon=out.first_wagon,
-        brake_pipe_pa=_f64(out.brake_pipe_pa), aux_reservoir_pa=_f64(out.aux_reservoir_pa),
-        brake_cylinder_pa=_f64(out.brake_cylinder_pa), brake_cylinder_max_pa=_f64(out.brake_cylinder_max_pa),
-        brake_start_ns=_i64(out.brake_start_ns), release_start_ns=_i64(out.release_start_ns),
-        boundaries=bnds, port_vehicle=np.asarray(out.port_vehicle, dtype=np.uint16),
-        port_pressure_pa=_f64(out.port_pressure_pa), port_temperature_k=_f64(out.port_temperature_k),
+        brake_pipe_pa=arr(types, 'f64', out.brake_pipe_pa), aux_reservoir_pa=arr(types, 'f64', out.aux_reservoir_pa),
+        brake_cylinder_pa=arr(types, 'f64', out.brake_cylinder_pa), brake_cylinder_max_pa=arr(types, 'f64', out.brake_cylinder_max_pa),
+        brake_start_ns=arr(types, 'i64', out.brake_start_ns), release_start_ns=arr(types, 'i64', out.release_start_ns),
+        boundaries=bnds, port_vehicle=arr(types, 'u16', out.port_vehicle),
+        port_pressure_pa=arr(types, 'f64', out.port_pressure_pa), port_temperature_k=arr(types, 'f64', out.port_temperature_k),
         air_mass_kg=float(out.air_mass_kg), air_mass_out_kg=float(out.air_mass_out_kg))
 
 
@@ -99,12 +95,12 @@ def boundaries_from(msg: Any) -> list[Boundary]:
 # ---------------------------------------------------------------- locomotives
 def loco_msg(types: Types, out: LocoValveOutput, step: int, t_ns: int) -> Any:
     return types["LocoState"](
-        header=header(types, t_ns), step=step, vehicle=np.asarray(out.vehicle, dtype=np.uint16),
-        equalizing_reservoir_pa=_f64(out.equalizing_reservoir_pa), supply_pressure_pa=_f64(out.supply_pressure_pa),
-        supply_temperature_k=_f64(out.supply_temperature_k), charge_area_m2=_f64(out.charge_area_m2),
-        exhaust_area_m2=_f64(out.exhaust_area_m2), vent_area_m2=_f64(out.vent_area_m2),
-        handle=np.asarray(out.handle, dtype=np.uint8), traction_demand=_f64(out.traction_demand),
-        electric_brake_demand=_f64(out.electric_brake_demand))
+        header=header(types, t_ns), step=step, vehicle=arr(types, 'u16', out.vehicle),
+        equalizing_reservoir_pa=arr(types, 'f64', out.equalizing_reservoir_pa), supply_pressure_pa=arr(types, 'f64', out.supply_pressure_pa),
+        supply_temperature_k=arr(types, 'f64', out.supply_temperature_k), charge_area_m2=arr(types, 'f64', out.charge_area_m2),
+        exhaust_area_m2=arr(types, 'f64', out.exhaust_area_m2), vent_area_m2=arr(types, 'f64', out.vent_area_m2),
+        handle=arr(types, 'u8', out.handle), traction_demand=arr(types, 'f64', out.traction_demand),
+        electric_brake_demand=arr(types, 'f64', out.electric_brake_demand))
 
 
 def loco_from(msg: Any) -> LocoValveOutput:
@@ -139,11 +135,11 @@ def eot_from(msg: Any) -> EotOutput:
 # ---------------------------------------------------------------- train
 def train_msg(types: Types, out: TrainOutput, t_ns: int) -> Any:
     return types["TrainState"](
-        header=header(types, t_ns), step=out.step, position_m=_f64(out.position_m), speed_m_s=_f64(out.speed_m_s),
-        coupler_force_n=_f64(out.coupler_force_n), coupler_deflection_m=_f64(out.coupler_deflection_m),
-        max_tension_n=_f64(out.max_tension_n), max_compression_n=_f64(out.max_compression_n),
-        max_tension_t_ns=_i64(out.max_tension_t_ns), max_compression_t_ns=_i64(out.max_compression_t_ns),
-        brake_force_n=_f64(out.brake_force_n), traction_force_n=_f64(out.traction_force_n),
+        header=header(types, t_ns), step=out.step, position_m=arr(types, 'f64', out.position_m), speed_m_s=arr(types, 'f64', out.speed_m_s),
+        coupler_force_n=arr(types, 'f64', out.coupler_force_n), coupler_deflection_m=arr(types, 'f64', out.coupler_deflection_m),
+        max_tension_n=arr(types, 'f64', out.max_tension_n), max_compression_n=arr(types, 'f64', out.max_compression_n),
+        max_tension_t_ns=arr(types, 'i64', out.max_tension_t_ns), max_compression_t_ns=arr(types, 'i64', out.max_compression_t_ns),
+        brake_force_n=arr(types, 'f64', out.brake_force_n), traction_force_n=arr(types, 'f64', out.traction_force_n),
         work_traction_j=float(out.work_traction_j), dissipated_resistance_j=float(out.dissipated_resistance_j),
         dissipated_draft_gear_j=float(out.dissipated_draft_gear_j))
 

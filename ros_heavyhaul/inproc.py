@@ -8,6 +8,7 @@ from pathlib import Path
 
 from . import codec
 from .commands import Command
+from .graph_plan import brake_topic, topics
 from .model import Model
 from .progress import Progress
 from .recording import BagWriter, Decimator, recording_rates, rosbags_types
@@ -16,9 +17,9 @@ from .schedule import InprocGraph, RoundStates
 
 
 def record_states(bag: BagWriter, types, dec: Decimator, states: RoundStates, t_ns: int) -> None:
-    if dec.keep("/brake/states", t_ns):
-        for out in states.brakes.values():
-            bag.write("/brake/states", t_ns, codec.brake_msg(types, out, t_ns))
+    for j, out in states.brakes.items():
+        if dec.keep(brake_topic(j), t_ns):
+            bag.write(brake_topic(j), t_ns, codec.brake_msg(types, out, t_ns))
     s = states.train.step
     if dec.keep("/loco/state", t_ns):
         bag.write("/loco/state", t_ns, codec.loco_msg(types, states.loco, s, t_ns))
@@ -37,7 +38,7 @@ def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False) -> dict:
     dec = Decimator(tm.dt_ns, t_end, rates, default_hz)
     wall0 = time.perf_counter()
     graph = InprocGraph(model)
-    bag = BagWriter(bag_path)
+    bag = BagWriter(bag_path, topics(model))
     progress = Progress(t_end, quiet=quiet)
     try:
         record_states(bag, types, dec, graph.states, 0)

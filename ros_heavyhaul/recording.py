@@ -21,7 +21,7 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from .codec import TOPICS, full_type
+from .codec import full_type
 
 _MSG_NAMES = ("DriverCommand", "Step", "StepDone", "BoundaryState", "BrakeStates", "LocoState", "EotState",
               "TrainState")
@@ -70,14 +70,20 @@ class Decimator:
         self.dt_ns = dt_ns
         self.t_end_ns = t_end_ns
         self.period_ns = {}
-        for topic in TOPICS:
-            hz = rates_hz.get(topic, default_hz)
-            self.period_ns[topic] = max(int(round(1e9 / hz)), 1)
+        self.rates_hz = rates_hz
+        self.default_period_ns = max(int(round(1e9 / default_hz)), 1)
+
+    def period(self, topic: str) -> int:
+        if topic not in self.period_ns:
+            hz = self.rates_hz.get(topic)
+            self.period_ns[topic] = max(int(round(1e9 / hz)), 1) if hz else self.default_period_ns
+        return self.period_ns[topic]
 
     def keep(self, topic: str, t_ns: int) -> bool:
+        """First message of each period, and always the first and the last state of the run."""
         if t_ns <= 0 or t_ns >= self.t_end_ns:
             return True
-        return t_ns % self.period_ns.get(topic, 1) < self.dt_ns
+        return t_ns % self.period(topic) < self.dt_ns
 
 
 def recording_rates(sc: dict) -> tuple[dict[str, float], float]:
@@ -88,14 +94,14 @@ def recording_rates(sc: dict) -> tuple[dict[str, float], float]:
 class BagWriter:
     """A rosbag2/MCAP bag for one run."""
 
-    def __init__(self, path: Path, topics: dict[str, str] | None = None):
+    def __init__(self, path: Path, topics: dict[str, str]):
         self.path = Path(path)
         self.store = typestore()
         self.writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.connections = {}
         self.count = 0
-        for topic, short in (topics or TOPICS).items():
+        for topic, short in topics.items():
             qos = COMMAND_QOS if topic == "/driver_command" else LOCKSTEP_QOS
             self.connections[topic] = self.writer.add_connection(topic, full_type(short), typestore=self.store,
                                                                  offered_qos_profiles=[qos])
@@ -106,7 +112,7 @@ class BagWriter:
         self.count += 1
 
     def write(self, topic: str, t_ns: int, msg: Any) -> None:
-        data = self.store.serialize_cdr(msg, full_type(TOPICS[topic]))
+        data = self.store.serialize_cdr(msg, self.connections[topic].msgtype)
         self.write_raw(topic, t_ns, data)
 
     def set_custom(self, key: str, value: str) -> None:

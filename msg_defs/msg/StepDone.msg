@@ -1,4 +1,5 @@
-# A node's acknowledgement that it finished round `step` and published its outputs of that round.
+# A node's acknowledgement that it finished round `step` and published its state step+1.
+uint64 STEP_READY=18446744073709551615  # step value of the one-off message: all my publishers have matched
 std_msgs/Header header          # stamp: simulation time at the end of the round
 uint64 step                     # round index k [-]
 string node                     # the node's name

@@ -1,0 +1,167 @@
+"""rclpy plumbing shared by the nodes: QoS, message classes, the lockstep node base, process entry.
+
+A lockstep node reacts to two things: the coordinator's tick (``on_step``) and the states of the nodes it
+reads (``on_state``). It computes round k once it has the tick k and every input state k, publishes its
+state k+1 and acknowledges. Holding inputs by state index is what makes the graph deterministic.
+"""
+
+from __future__ import annotations
+
+import argparse
+import array
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+from builtin_interfaces.msg import Time
+from heavyhaul_msgs import msg as hmsg
+from rclpy.executors import ExternalShutdownException
+from rclpy.clock import Clock as RosClock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
+
+from ros_heavyhaul import codec
+from ros_heavyhaul.graph_plan import expected_subscribers, plan
+from ros_heavyhaul.model import Model, build_model
+
+# Reliable, keep-all: nothing the lockstep depends on may be dropped (the lockstep bounds what is in flight).
+LOCKSTEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE)
+# Driver commands: reliable and transient-local, so a command published just before matching still arrives.
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+READY = 2 ** 64 - 1
+STEADY_CLOCK = RosClock(clock_type=ClockType.STEADY_TIME)        # StepDone.step of the one-off "all my endpoints matched" message
+
+TYPES: dict[str, Any] = {name: getattr(hmsg, name) for name in (
+    "DriverCommand", "Step", "StepDone", "BoundaryState", "BrakeStates", "LocoState", "EotState", "TrainState")}
+_TYPECODES = {"f64": "d", "i64": "q", "u16": "H", "u8": "B"}
+TYPES.update(Header=Header, Time=Time, Clock=Clock,
+             _array=lambda kind, a: array.array(_TYPECODES[kind], a.tobytes()))
+
+
+def msg_class(short: str):
+    return Clock if short == "rosgraph_msgs/msg/Clock" else TYPES[short]
+
+
+def load_model(scenario_json: str) -> Model:
+    sc = json.loads(Path(scenario_json).read_text())
+    return build_model(sc)
+
+
+def node_args(argv=None) -> argparse.Namespace:
+    p = argparse.ArgumentParser()
+    p.add_argument("--scenario-json", required=True)
+    p.add_argument("--index", type=int, default=0)
+    p.add_argument("--bag", default="")
+    args, _ = p.parse_known_args(argv)
+    return args
+
+
+class LockstepNode(Node):
+    """Base of the physics nodes. Subclasses implement ``initial`` and ``compute``."""
+
+    def __init__(self, name: str, model: Model):
+        super().__init__(name, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        self.model = model
+        me = next(p for p in plan(model) if p.name == name)
+        self.plan = me
+        self.expected = expected_subscribers(model)
+        self.pubs = {t: self.create_publisher(msg_class(ty), t, LOCKSTEP_QOS) for t, ty in me.publishes.items()}
+        self.done_pub = self.create_publisher(hmsg.StepDone, "/lockstep/done", LOCKSTEP_QOS)
+        self.create_subscription(hmsg.Step, "/lockstep/step", self.on_step, LOCKSTEP_QOS)
+        types = {p2.name: p2.publishes for p2 in plan(model)}
+        all_pubs = {t: ty for d in types.values() for t, ty in d.items()}
+        for topic in me.inputs:
+            self.create_subscription(msg_class(all_pubs[topic]), topic,
+                                     lambda m, topic=topic: self.on_state(topic, m), LOCKSTEP_QOS)
+        self.inbox: dict[tuple[str, int], Any] = {}
+        self.tick: Any = None
+        self.tick_wall = 0.0
+        self.published_initial = False
+        self.finished = Future()
+        # the handshake runs before /clock moves: it needs a wall-clock (steady) timer, not sim time
+        self.ready_timer = self.create_timer(0.05, self.on_ready_check, clock=STEADY_CLOCK)
+
+    # ------------------------------------------------------------------ handshake
+    def on_ready_check(self) -> None:
+        """Once every publisher of this node has matched its subscribers, say so (once)."""
+        if all(p.get_subscription_count() >= self.expected[t] for t, p in self.pubs.items()) \
+                and self.done_pub.get_subscription_count() >= self.expected["/lockstep/done"]:
+            self.done_pub.publish(codec.done_msg(TYPES, READY, 0, self.get_name(), 0.0, 0.0))
+            self.ready_timer.cancel()
+
+    # ------------------------------------------------------------------ lockstep
+    def on_step(self, msg) -> None:
+        if msg.stop:
+            self.finished.set_result(True)
+            return
+        self.tick = msg
+        self.tick_wall = time.perf_counter()
+        if msg.step == 0 and not self.published_initial:
+            self.published_initial = True
+            for topic, out in self.initial():
+                self.pubs[topic].publish(out)
+        self.try_compute()
+
+    def on_state(self, topic: str, msg) -> None:
+        self.inbox[(topic, int(msg.step))] = msg
+        self.try_compute()
+
+    def try_compute(self) -> None:
+        tick = self.tick
+        if tick is None:
+            return
+        k = int(tick.step)
+        if any((t, k) not in self.inbox for t in self.plan.inputs):
+            return
+        self.tick = None
+        inputs = {t: self.inbox.pop((t, k)) for t in self.plan.inputs}
+        for key in [key for key in self.inbox if key[1] < k]:
+            del self.inbox[key]
+        t0 = time.perf_counter()
+        outputs = self.compute(k, int(tick.t_ns), codec.command_from(tick.command), inputs)
+        t1 = time.perf_counter()
+        for topic, out in outputs:
+            self.pubs[topic].publish(out)
+        t_end = int(tick.t_ns) + int(tick.dt_ns)
+        self.done_pub.publish(codec.done_msg(TYPES, k, t_end, self.get_name(), t1 - t0, t0 - self.tick_wall))
+
+    # ------------------------------------------------------------------ to implement
+    def initial(self) -> list[tuple[str, Any]]:
+        raise NotImplementedError
+
+    def compute(self, k: int, t_ns: int, cmd, inputs: dict[str, Any]) -> list[tuple[str, Any]]:
+        raise NotImplementedError
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
+def run_node(make_node) -> int:
+    """Process entry: init, spin until the coordinator's stop, always destroy and shut down."""
+    signal.signal(signal.SIGTERM, _terminate)
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    node = None
+    try:
+        node = make_node()
+        rclpy.spin_until_future_complete(node, node.finished)
+        return 0
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 130
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()

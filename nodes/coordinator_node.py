@@ -1,0 +1,181 @@
+"""Clock / lockstep coordinator: waits until every node is matched, then ticks the rounds, publishes
+/clock, applies scripted and user driver commands, and fails the run naming any node that stops answering."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+from heavyhaul_msgs.msg import DriverCommand, Step, StepDone
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, node_args
+from ros_heavyhaul import codec
+from ros_heavyhaul.commands import Command
+from ros_heavyhaul.graph_plan import COORDINATOR, expected_subscribers, lockstep_names
+from ros_heavyhaul.progress import Progress
+
+
+class CoordinatorNode(Node):
+    def __init__(self, model, run_dir: Path):
+        super().__init__(COORDINATOR)
+        self.model = model
+        self.run_dir = run_dir
+        tm = model.timing
+        self.dt_ns, self.n_rounds = tm.dt_ns, tm.n_rounds
+        self.names = lockstep_names(model)
+        self.expected = expected_subscribers(model)
+        g = model.scenario["graph"]
+        self.node_timeout_s, self.discovery_timeout_s = g["node_timeout_s"], g["discovery_timeout_s"]
+        self.wait_for_user = model.scenario["commands"]["wait_for_user"]
+        self.step_pub = self.create_publisher(Step, "/lockstep/step", LOCKSTEP_QOS)
+        self.clock_pub = self.create_publisher(Clock, "/clock", LOCKSTEP_QOS)
+        self.cmd_pub = self.create_publisher(DriverCommand, "/lockstep/command", LOCKSTEP_QOS)
+        self.create_subscription(StepDone, "/lockstep/done", self.on_done, LOCKSTEP_QOS)
+        self.create_subscription(DriverCommand, "/driver_command", self.on_driver_command, COMMAND_QOS)
+        self.ready: set[str] = set()
+        self.done: set[str] = set()
+        self.k = -1
+        self.user_cmd: Command | None = None
+        self.in_force: Command | None = None
+        self.last_scripted: Command | None = None
+        self.phase = "discovery"
+        self.phase_wall = time.perf_counter()
+        self.round_wall = 0.0
+        self.run_wall0 = 0.0
+        self.compute_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.wait_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.status = ""
+        self.progress = Progress(self.n_rounds * self.dt_ns)
+        self.finished = Future()
+        self.create_timer(0.05, self.on_watchdog)
+
+    # ------------------------------------------------------------------ inputs
+    def on_driver_command(self, msg) -> None:
+        self.user_cmd = codec.command_from(msg)
+        if self.phase == "waiting_for_user":
+            self.start_rounds()
+
+    def on_done(self, msg) -> None:
+        if msg.step == READY:
+            self.ready.add(msg.node)
+            return
+        if self.phase == "running" and int(msg.step) == self.k and msg.node in self.compute_s:
+            self.done.add(msg.node)
+            self.compute_s[msg.node] += msg.compute_s
+            self.wait_s[msg.node] += msg.wait_s
+            if len(self.done) == len(self.names):
+                self.next_round()
+
+    # ------------------------------------------------------------------ rounds
+    def start_rounds(self) -> None:
+        self.phase = "running"
+        self.run_wall0 = time.perf_counter()
+        self.next_round()
+
+    def next_round(self) -> None:
+        self.k += 1
+        self.done.clear()
+        if self.k >= self.n_rounds:
+            self.finish("completed")
+            return
+        t_ns = self.k * self.dt_ns
+        scripted = self.model.script.at(t_ns, Command())
+        if scripted != self.last_scripted:
+            self.last_scripted = self.in_force = scripted
+        if self.user_cmd is not None:
+            self.in_force, self.user_cmd = self.user_cmd, None
+        if self.in_force != self._published_cmd():
+            self.cmd_pub.publish(codec.command_msg(TYPES, self.in_force, t_ns))
+            self._cmd_published = self.in_force
+        self.clock_pub.publish(Clock(clock=codec.header(TYPES, t_ns).stamp))
+        self.round_wall = time.perf_counter()
+        self.step_pub.publish(codec.step_msg(TYPES, self.k, t_ns, self.dt_ns, self.in_force))
+        self.progress.update(t_ns)
+
+    def _published_cmd(self):
+        return getattr(self, "_cmd_published", None)
+
+    def on_watchdog(self) -> None:
+        now = time.perf_counter()
+        if self.phase == "discovery":
+            pubs_ok = all(p.get_subscription_count() >= self.expected[t] for t, p in
+                          (("/lockstep/step", self.step_pub), ("/lockstep/command", self.cmd_pub)))
+            if pubs_ok and self.ready >= set(self.names):
+                self.phase = "waiting_for_user" if self.wait_for_user else "discovered"
+                if self.wait_for_user:
+                    self.get_logger().info("graph ready; waiting for a driver command (heavyhaul brake ...)")
+                else:
+                    self.start_rounds()
+            elif now - self.phase_wall > self.discovery_timeout_s:
+                missing = sorted(set(self.names) - self.ready)
+                self.finish(f"failed: discovery timed out after {self.discovery_timeout_s:.0f} s; not ready: "
+                            f"{', '.join(missing) or 'recorder/coordinator endpoints'}")
+        elif self.phase == "running" and now - self.round_wall > self.node_timeout_s:
+            missing = sorted(set(self.names) - self.done)
+            self.finish(f"failed: node {', '.join(missing)} did not answer round {self.k} "
+                        f"(t = {self.k * self.dt_ns * 1e-9:.3f} s) within {self.node_timeout_s:g} s")
+        elif self.phase == "stopping":
+            if self.step_pub.get_subscription_count() == 0 or now - self.phase_wall > 10.0:
+                self.finished.set_result(True)
+
+    def finish(self, status: str) -> None:
+        if self.phase == "stopping":
+            return
+        self.progress.done()
+        self.status = status
+        completed = max(self.k, 0)          # rounds 0..k-1 are complete
+        wall = time.perf_counter() - self.run_wall0 if self.run_wall0 else 0.0
+        t_ns = completed * self.dt_ns
+        self.step_pub.publish(codec.step_msg(TYPES, completed, t_ns, self.dt_ns, self.in_force or Command(),
+                                             stop=True, status=status))
+        rounds = completed
+        stats = {"status": status, "rounds_completed": rounds, "rounds": self.n_rounds, "wall_s": wall,
+                 "ms_per_round": 1e3 * wall / rounds if rounds else None, "lockstep_nodes": len(self.names),
+                 "compute_ms_per_round": {n: 1e3 * v / rounds for n, v in self.compute_s.items()} if rounds else {},
+                 "wait_ms_per_round": {n: 1e3 * v / rounds for n, v in self.wait_s.items()} if rounds else {}}
+        (self.run_dir / "coordinator.json").write_text(json.dumps(stats, indent=1))
+        if not status.startswith("completed"):
+            self.get_logger().error(status)
+        self.phase = "stopping"
+        self.phase_wall = time.perf_counter()
+
+
+def main(argv=None) -> int:
+    """Like run_node, but an interrupt (Ctrl-C, or the launcher after a node died) still ends the run
+    properly: the stop tick carries the reason to every node and to the recorder."""
+    import signal
+    import sys
+
+    from rclpy.executors import ExternalShutdownException
+
+    from nodes.common import _terminate
+
+    args = node_args(argv)
+    signal.signal(signal.SIGTERM, _terminate)
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    run_dir = Path(args.scenario_json).parent
+    node = CoordinatorNode(load_model(args.scenario_json), run_dir)
+    try:
+        try:
+            rclpy.spin_until_future_complete(node, node.finished)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            reason = run_dir / "failure.txt"
+            node.finish(reason.read_text().strip() if reason.exists() else "interrupted: stopped by the user")
+            deadline = time.perf_counter() + 3.0
+            while not node.finished.done() and time.perf_counter() < deadline:
+                rclpy.spin_once(node, timeout_sec=0.05)
+        return 0 if node.status == "completed" else 3
+    finally:
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,35 @@
+"""Longitudinal dynamics node: vehicle motion and coupler forces from cylinder pressures and loco demands."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
+from ros_heavyhaul import codec
+from ros_heavyhaul.graph_plan import brake_topic
+from ros_heavyhaul.schedule import DynamicsStepper
+
+
+class DynamicsNode(LockstepNode):
+    def __init__(self, model):
+        super().__init__("dynamics", model)
+        self.stepper = DynamicsStepper(model)
+        self.dt_ns = model.timing.dt_ns
+        self.n_sub = model.n_submodels
+
+    def initial(self):
+        return [("/train/state", codec.train_msg(TYPES, self.stepper.initial(), 0))]
+
+    def compute(self, k, t_ns, cmd, inputs):
+        bc = {j: np.asarray(inputs[brake_topic(j)].brake_cylinder_pa) for j in range(1, self.n_sub + 1)}
+        out = self.stepper.round(k, t_ns, bc, codec.loco_from(inputs["/loco/state"]))
+        return [("/train/state", codec.train_msg(TYPES, out, t_ns + self.dt_ns))]
+
+
+def main(argv=None) -> int:
+    args = node_args(argv)
+    return run_node(lambda: DynamicsNode(load_model(args.scenario_json)))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,30 @@
+"""EOT node: the controllable end-of-train exhaust and the tail charging device."""
+
+from __future__ import annotations
+
+from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
+from ros_heavyhaul import codec
+from ros_heavyhaul.schedule import EotStepper
+
+
+class EotNode(LockstepNode):
+    def __init__(self, model):
+        super().__init__("eot", model)
+        self.stepper = EotStepper(model)
+        self.dt_ns = model.timing.dt_ns
+
+    def initial(self):
+        return [("/eot/state", codec.eot_msg(TYPES, self.stepper.initial(), 0, 0))]
+
+    def compute(self, k, t_ns, cmd, inputs):
+        out = self.stepper.round(k, t_ns, cmd)
+        return [("/eot/state", codec.eot_msg(TYPES, out, k + 1, t_ns + self.dt_ns))]
+
+
+def main(argv=None) -> int:
+    args = node_args(argv)
+    return run_node(lambda: EotNode(load_model(args.scenario_json)))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,115 @@
+"""Recorder: every topic of the run into one rosbag2/MCAP bag, as the CDR bytes received, stamped with
+simulation time, decimated per topic. It closes the bag on the coordinator's stop tick (after the final
+states have arrived), or on SIGINT/SIGTERM, writing the run's status and how many rounds are complete."""
+
+from __future__ import annotations
+
+import json
+import signal
+import struct
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from heavyhaul_msgs.msg import Step
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args
+from ros_heavyhaul.graph_plan import RECORDER, plan, topics
+from ros_heavyhaul.recording import BagWriter, Decimator, recording_rates
+from ros_heavyhaul.runmeta import run_metadata
+
+_STAMP = struct.Struct("<iI")        # builtin_interfaces/Time right after the 4-byte CDR encapsulation
+
+
+def stamp_of(raw: bytes) -> int:
+    """Simulation stamp [ns] of a message whose first field is a Header (or a Time, for /clock)."""
+    sec, nsec = _STAMP.unpack_from(raw, 4)
+    return sec * 1_000_000_000 + nsec
+
+
+class RecorderNode(Node):
+    def __init__(self, model, bag_path: Path):
+        super().__init__(RECORDER)
+        self.model = model
+        tm = model.timing
+        self.dt_ns = tm.dt_ns
+        self.topics = topics(model)
+        self.state_topics = [t for p in plan(model) for t in p.publishes]
+        rates, default_hz = recording_rates(model.scenario)
+        self.dec = Decimator(tm.dt_ns, tm.n_rounds * tm.dt_ns, rates, default_hz)
+        self.bag = BagWriter(bag_path, self.topics)
+        self.latest_state = {t: -1 for t in self.state_topics}
+        self.stop: Step | None = None
+        self.stop_wall = 0.0
+        self.wall0 = 0.0
+        self.finished = Future()
+        for topic, short in self.topics.items():
+            qos = COMMAND_QOS if topic == "/driver_command" else LOCKSTEP_QOS
+            self.create_subscription(msg_class(short), topic, lambda raw, t=topic: self.on_message(t, raw), qos,
+                                     raw=True)
+        self.create_timer(0.05, self.on_check_stop)
+
+    def completed_rounds(self) -> int:
+        """Rounds whose every state message has arrived (state s is produced by round s-1)."""
+        return max(min(self.latest_state.values()), 0)
+
+    def on_message(self, topic: str, raw: bytes) -> None:
+        t_ns = stamp_of(raw)
+        if topic in self.latest_state:
+            s = t_ns // self.dt_ns
+            self.latest_state[topic] = max(self.latest_state[topic], s)
+        elif topic == "/lockstep/step":
+            msg = deserialize_message(raw, Step)
+            if msg.step == 0 and not msg.stop and not self.wall0:
+                self.wall0 = time.perf_counter()
+            if msg.stop:
+                self.stop, self.stop_wall = msg, time.perf_counter()
+        if self.dec.keep(topic, t_ns) and not self.finished.done():
+            self.bag.write_raw(topic, t_ns, raw)
+
+    def on_check_stop(self) -> None:
+        if self.stop is None or self.finished.done():
+            return
+        have_all = self.completed_rounds() >= int(self.stop.step)
+        if have_all or time.perf_counter() - self.stop_wall > 5.0:
+            self.close(self.stop.status or "completed")
+
+    def close(self, status: str) -> None:
+        if self.finished.done():
+            return
+        wall = (self.stop_wall or time.perf_counter()) - self.wall0 if self.wall0 else 0.0
+        ok = status == "completed"
+        meta = run_metadata(self.model, mode="graph", nodes=len(plan(self.model)) + 2, wall_s=wall,
+                            completed_rounds=self.completed_rounds(), status="completed" if ok else "failed",
+                            error="" if ok else status)
+        self.bag.set_custom("heavyhaul.run", json.dumps(meta))
+        self.bag.close()
+        self.finished.set_result(True)
+
+
+def main(argv=None) -> int:
+    args = node_args(argv)
+    signal.signal(signal.SIGTERM, _terminate)
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    node = RecorderNode(load_model(args.scenario_json), Path(args.bag))
+    try:
+        rclpy.spin_until_future_complete(node, node.finished)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        reason = Path(args.scenario_json).parent / "failure.txt"
+        node.close(reason.read_text().strip() if reason.exists() else "interrupted")
+    finally:
+        node.close("interrupted")
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

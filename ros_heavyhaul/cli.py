@@ -1,0 +1,177 @@
+"""``heavyhaul``: run, report, brake, check. Each command function returns an exit code."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from .scenario import ScenarioError, describe_schema, load_scenario
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+def _default_bag(name: str, out: str | None) -> Path:
+    root = Path(out) if out else Path("bags")
+    stamp = time.strftime("%Y%m%d_%H%M%S")
+    path = root / f"{name}_{stamp}"
+    i = 1
+    while path.exists():
+        path = root / f"{name}_{stamp}_{i}"
+        i += 1
+    root.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def cmd_run(args) -> int:
+    from .model import build_model
+    from .report import format_tables, report_bag
+
+    try:
+        sc = load_scenario(args.scenario, args.set or [])
+        model = build_model(sc)
+    except (ScenarioError, ValueError) as exc:
+        print(f"heavyhaul run: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    bag = Path(args.bag) if args.bag else _default_bag(sc["name"], args.out)
+    if bag.exists():
+        print(f"heavyhaul run: {bag} exists already; not overwriting", file=sys.stderr)
+        return EXIT_USAGE
+    mode = "in one process" if args.inproc else "through the node graph"
+    print(f"running {sc['name']} ({model.consist.n_vehicles} vehicles, {model.n_submodels} brake sub-models, "
+          f"{sc['duration_s']:g} s, exchange {model.timing.dt_ns / 1e6:g} ms) {mode}", file=sys.stderr)
+    status, extra = "completed", {}
+    if args.inproc:
+        from .inproc import run_inproc
+        run_inproc(model, bag, quiet=args.quiet)
+    else:
+        from .launcher import Graph
+        res = Graph(model, bag, quiet=args.quiet).run()
+        status, extra = res.status, res.stats
+        if status != "completed":
+            print(f"heavyhaul run: {status}", file=sys.stderr)
+    if not (bag / "metadata.yaml").exists():
+        print(f"heavyhaul run: no bag was written at {bag}", file=sys.stderr)
+        return EXIT_FAILED
+    rep = report_bag(bag)
+    if args.json:
+        Path(args.json).write_text(json.dumps(rep, indent=1))
+    print(format_tables(rep))
+    if extra.get("ms_per_round"):
+        print(f"\nlockstep: {extra['rounds_completed']} rounds, {extra['ms_per_round']:.2f} ms per round "
+              f"({extra['lockstep_nodes']} lockstep nodes + coordinator + recorder)")
+    print(f"\nbag: {bag}")
+    return EXIT_OK if status == "completed" else EXIT_FAILED
+
+
+def cmd_report(args) -> int:
+    from .bagread import BagError, read_run
+    from .report import build_report, format_tables, write_plots
+
+    try:
+        data = read_run(args.bag)
+    except BagError as exc:
+        print(f"heavyhaul report: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    rep = build_report(data)
+    print(format_tables(rep))
+    if args.json:
+        Path(args.json).write_text(json.dumps(rep, indent=1))
+        print(f"\nreport: {args.json}")
+    if args.plots:
+        for p in write_plots(data, Path(args.plots)):
+            print(f"plot: {p}")
+    return EXIT_OK
+
+
+def cmd_check(args) -> int:
+    if args.schema:
+        print(describe_schema())
+        return EXIT_OK
+    if not args.scenario:
+        print("heavyhaul check: give a SCENARIO (or --schema)", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        from .model import build_model
+        sc = load_scenario(args.scenario, args.set or [])
+        model = build_model(sc)
+    except (ScenarioError, ValueError) as exc:
+        print(f"heavyhaul check: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"{args.scenario}: ok ({sc['name']}: {model.consist.n_vehicles} vehicles, "
+          f"{len(model.consist.wagon_vehicles)} wagons, {model.n_submodels} brake sub-models, "
+          f"{model.timing.n_rounds} rounds of {model.timing.dt_ns / 1e6:g} ms)")
+    return EXIT_OK
+
+
+def cmd_brake(args) -> int:
+    from . import domains
+    from .launcher import graph_env
+
+    runs = domains.live_runs()
+    if args.domain is not None:
+        runs = [r for r in runs if r["domain_id"] == args.domain]
+    if args.list:
+        for r in runs:
+            print(f"domain {r['domain_id']}: {r['scenario']} (pid {r['pid']}), bag {r['bag']}")
+        return EXIT_OK
+    if not runs:
+        print("heavyhaul brake: no running heavyhaul graph found on this machine"
+              + (f" in domain {args.domain}" if args.domain is not None else ""), file=sys.stderr)
+        return EXIT_FAILED
+    if len(runs) > 1:
+        print("heavyhaul brake: several runs are live; choose one with --domain: "
+              + ", ".join(f"{r['domain_id']} ({r['scenario']})" for r in runs), file=sys.stderr)
+        return EXIT_USAGE
+    run = runs[0]
+    env = graph_env(run["domain_id"], run.get("network", "localhost"), Path(run["run_dir"]) / "ros_log")
+    cmd = [sys.executable, "-m", "nodes.brake_cli", args.handle, "--reduction-kpa", str(args.reduction_kpa),
+           "--traction", str(args.traction), "--electric-brake", str(args.electric_brake)]
+    return subprocess.call(cmd, env=env)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="heavyhaul", description="heavy-haul train brake + dynamics simulator")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a scenario (node graph by default)")
+    r.add_argument("scenario")
+    r.add_argument("--out", help="directory for the bag (default bags/)")
+    r.add_argument("--bag", help="exact bag directory to write")
+    r.add_argument("--inproc", action="store_true", help="run every component in this process")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario value")
+    r.add_argument("--json", help="also write the JSON report here")
+    r.add_argument("--quiet", action="store_true", help="no progress line")
+    r.set_defaults(func=cmd_run)
+    rp = sub.add_parser("report", help="report of a recorded bag")
+    rp.add_argument("bag")
+    rp.add_argument("--json")
+    rp.add_argument("--plots")
+    rp.set_defaults(func=cmd_report)
+    c = sub.add_parser("check", help="validate a scenario")
+    c.add_argument("scenario", nargs="?")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE")
+    c.add_argument("--schema", action="store_true", help="print the scenario format")
+    c.set_defaults(func=cmd_check)
+    b = sub.add_parser("brake", help="publish a driver command into a running graph")
+    b.add_argument("handle", nargs="?", default="lap", choices=("release", "service", "lap", "emergency"))
+    b.add_argument("--reduction-kpa", type=float, default=50.0)
+    b.add_argument("--traction", type=float, default=0.0)
+    b.add_argument("--electric-brake", type=float, default=0.0)
+    b.add_argument("--domain", type=int, help="the run's ROS domain (when several runs are live)")
+    b.add_argument("--list", action="store_true", help="list live runs")
+    b.set_defaults(func=cmd_brake)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
