@@ -45,6 +45,7 @@ class RecorderNode(Node):
         self.dec = Decimator(tm.dt_ns, tm.n_rounds * tm.dt_ns, rates, default_hz)
         self.bag = BagWriter(bag_path, self.topics)
         self.latest_state = {t: -1 for t in self.state_topics}
+        self.unwritten: dict[str, tuple[int, bytes]] = {}      # newest state per topic not kept by decimation
         self.stop: Step | None = None
         self.stop_wall = 0.0
         self.wall0 = 0.0
@@ -70,8 +71,13 @@ class RecorderNode(Node):
                 self.wall0 = time.perf_counter()
             if msg.stop:
                 self.stop, self.stop_wall = msg, time.perf_counter()
-        if self.dec.keep(topic, t_ns) and not self.finished.done():
+        if self.finished.done():
+            return
+        if self.dec.keep(topic, t_ns):
             self.bag.write_raw(topic, t_ns, raw)
+            self.unwritten.pop(topic, None)
+        elif topic in self.latest_state:
+            self.unwritten[topic] = (t_ns, bytes(raw))
 
     def on_check_stop(self) -> None:
         if self.stop is None or self.finished.done():
@@ -88,6 +94,9 @@ class RecorderNode(Node):
         meta = run_metadata(self.model, mode="graph", nodes=len(plan(self.model)) + 2, wall_s=wall,
                             completed_rounds=self.completed_rounds(), status="completed" if ok else "failed",
                             error="" if ok else status)
+        # the newest state of every topic goes in, so the bag ends at the last complete step
+        for topic, (t_ns, raw) in sorted(self.unwritten.items(), key=lambda kv: kv[1][0]):
+            self.bag.write_raw(topic, t_ns, raw)
         self.bag.set_custom("heavyhaul.run", json.dumps(meta))
         self.bag.close()
         self.finished.set_result(True)

@@ -87,10 +87,14 @@ class Graph:
             status = self._supervise(run_dir)
         except KeyboardInterrupt:
             status = "interrupted: stopped by the user (Ctrl-C)"
+            signal.signal(signal.SIGINT, signal.SIG_IGN)      # a second Ctrl-C must not cut the shutdown short
             self._fail(run_dir, status)
         finally:
-            self._shutdown()
-            lease.release()
+            try:
+                self._shutdown()
+            finally:
+                signal.signal(signal.SIGINT, signal.default_int_handler)
+                lease.release()
         stats_path = run_dir / "coordinator.json"
         stats = json.loads(stats_path.read_text()) if stats_path.exists() else {}
         return GraphResult(status, self.bag, run_dir, lease.domain_id, stats, time.perf_counter() - wall0,
