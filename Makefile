@@ -9,6 +9,7 @@ PY      := $(VENV)/bin/python
 BUILD   := build/msg_defs
 DEPS_STAMP := $(VENV)/.deps-installed
 MSGS_STAMP := $(VENV)/.msgs-installed
+KERN_STAMP := $(VENV)/.kernels-compiled
 SCENARIO ?= scenarios/validation_50kpa.yaml
 ARGS ?=
 
@@ -20,7 +21,7 @@ run: setup
 test: setup
 	$(PY) -m pytest -q tests $(ARGS)
 
-setup: $(MSGS_STAMP)
+setup: $(MSGS_STAMP) $(KERN_STAMP)
 
 $(DEPS_STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON3) -m venv $(VENV)
@@ -37,6 +38,11 @@ $(MSGS_STAMP): $(DEPS_STAMP) msg_defs/CMakeLists.txt msg_defs/package.xml $(wild
 	  cmake --build $(BUILD) -j2 >> $(BUILD).log 2>&1 && \
 	  cmake --install $(BUILD) >> $(BUILD).log 2>&1 || { tail -40 $(BUILD).log; exit 1; }
 	$(PY) -c "import heavyhaul_msgs.msg"
+	touch $@
+
+# numba compiles the physics kernels once into __pycache__, so that the graph's processes start at once
+$(KERN_STAMP): $(DEPS_STAMP) $(wildcard ros_heavyhaul/kern_*.py)
+	$(PY) -m ros_heavyhaul.warmup
 	touch $@
 
 bench: setup

@@ -12,15 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .commands import Command, Handle
+from . import kern_brake
 from .control_valve import ControlValves
-from .gas import orifice_mass_flow
-from .parameters import (
-    AMBIENT_K,
-    ATMOSPHERE_ABS_PA,
-    CP_AIR_J_KGK,
-    BrakeSystemParams,
-    area_of,
-)
+from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, BrakeSystemParams, area_of
 from .pipe import GhostState, PipeSegment
 from .train import Consist, PipeLayout, SubmodelSpan
 
@@ -83,7 +77,7 @@ class BrakeSubmodel:
         c0, c1 = span.cell_start, span.cell_stop
         pp = params.pipe
         wagon_v = [v for v in span.vehicles if consist.types[v].has_control_valve]
-        self.tee_local = np.array([layout.tee_cell[v] - c0 for v in wagon_v], dtype=int)
+        self.tee_local = np.array([layout.tee_cell[v] - c0 for v in wagon_v], dtype=np.int64)
         side = np.zeros(c1 - c0)
         side[self.tee_local] += area_of(pp.branch_diameter_m) * pp.branch_length_m
         p0 = (set_pressure_pa if charged else 0.0) + ATMOSPHERE_ABS_PA
@@ -130,56 +124,28 @@ class BrakeSubmodel:
             self.bc_at_release_pa = self.valves.bc_gauge_pa.copy()
 
     # ------------------------------------------------------------------ stepping
+    def relay_table(self) -> np.ndarray:
+        rows = [(c, r.target_gauge_pa, r.supply_pressure_pa, r.supply_temperature_k, r.charge_area_m2,
+                 r.exhaust_area_m2, r.vent_area_m2, r.deadband_pa, r.full_open_pa - r.deadband_pa)
+                for v, c in zip(self.port_vehicle, self.port_cell) for r in self.relays[v]]
+        return np.array(rows, dtype=np.float64).reshape(len(rows), 9)
+
     def advance_round(self, step: int, t_ns: int, dt_ns: int, n_substeps: int, command: Command) -> BrakeOutput:
         self._note_command(t_ns, command)
         dt_sub_ns = dt_ns // n_substeps
-        dt_s = dt_sub_ns * 1e-9
         pipe, valves = self.pipe, self.valves
-        front0, rear0 = pipe.front_mass_out_kg, pipe.rear_mass_out_kg
-        atm = ATMOSPHERE_ABS_PA
-        relays = [(c, r) for v, c in zip(self.port_vehicle, self.port_cell) for r in self.relays[v]]
-        cells = np.array([c for c, _ in relays], dtype=int)
-        sup_p = np.array([r.supply_pressure_pa for _, r in relays])
-        sup_t = np.array([r.supply_temperature_k for _, r in relays])
-        target = np.array([r.target_gauge_pa for _, r in relays])
-        a_chg = np.array([r.charge_area_m2 for _, r in relays])
-        a_exh = np.array([r.exhaust_area_m2 for _, r in relays])
-        a_vent = np.array([r.vent_area_m2 for _, r in relays])
-        dead = np.array([r.deadband_pa for _, r in relays])
-        span = np.array([r.full_open_pa - r.deadband_pa for _, r in relays])
-        lin = self.params.orifice.linear_pressure_ratio
-        for sub in range(n_substeps):
-            _, _, p, t = pipe.primitives()
-            src_m = np.zeros(pipe.n)
-            src_e = np.zeros(pipe.n)
-            if valves.n:
-                q, h = valves.step(dt_s, p[self.tee_local], t[self.tee_local])
-                np.add.at(src_m, self.tee_local, q)
-                np.add.at(src_e, self.tee_local, h)
-            if cells.size:
-                pc, tc = p[cells], t[cells]
-                err = target - (pc - atm)
-                open_chg = np.clip((err - dead) / span, 0.0, 1.0)
-                open_exh = np.clip((-err - dead) / span, 0.0, 1.0)
-                q_in = np.maximum(orifice_mass_flow(sup_p, sup_t, pc, tc, a_chg * open_chg, lin), 0.0)
-                q_out = np.maximum(orifice_mass_flow(pc, tc, atm, AMBIENT_K, a_exh * open_exh + a_vent, lin), 0.0)
-                np.add.at(src_m, cells, q_in - q_out)
-                np.add.at(src_e, cells, CP_AIR_J_KGK * (q_in * sup_t - q_out * tc))
-                self.port_mass_out_kg += dt_s * float(np.sum(q_out - q_in))
-            pipe.advance(dt_s, src_m, src_e)
-            self._track_events(t_ns + (sub + 1) * dt_sub_ns)
+        acc = np.zeros(4)
+        kern_brake.brake_round(
+            n_substeps, dt_sub_ns * 1e-9, t_ns, dt_sub_ns, *pipe.kernel_args(), self.tee_local,
+            *valves.kernel_args(), self.relay_table(), self.params.orifice.linear_pressure_ratio,
+            self.bc_max_pa, self.brake_start_ns, self.release_start_ns, self.application_ns is not None,
+            self.release_ns is not None, self.bc_at_release_pa, self.threshold_pa, acc)
+        valves.exhausted_kg += acc[0]
+        self.port_mass_out_kg += acc[1]
+        pipe.front_mass_out_kg += acc[2]
+        pipe.rear_mass_out_kg += acc[3]
         self.step_index = step
-        return self.output(step, pipe.front_mass_out_kg - front0, pipe.rear_mass_out_kg - rear0)
-
-    def _track_events(self, t_ns: int) -> None:
-        bc = self.valves.bc_gauge_pa
-        np.maximum(self.bc_max_pa, bc, out=self.bc_max_pa)
-        if self.application_ns is not None:
-            new = (self.brake_start_ns < 0) & (bc > self.threshold_pa)
-            self.brake_start_ns[new] = t_ns
-        if self.release_ns is not None:
-            new = (self.release_start_ns < 0) & (bc < self.bc_at_release_pa - self.threshold_pa)
-            self.release_start_ns[new] = t_ns
+        return self.output(step, acc[2], acc[3])
 
     # ------------------------------------------------------------------ outputs
     def output(self, step: int, front_out_kg: float = 0.0, rear_out_kg: float = 0.0) -> BrakeOutput:

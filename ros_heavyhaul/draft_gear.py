@@ -30,16 +30,6 @@ class GearCurve:
     def travel_m(self) -> float:
         return float(self.deflection_m[-1])
 
-    def loading(self, d_m: np.ndarray) -> np.ndarray:
-        return self._curve(d_m, self.loading_n)
-
-    def unloading(self, d_m: np.ndarray) -> np.ndarray:
-        return self._curve(d_m, self.unloading_n)
-
-    def _curve(self, d_m, table):
-        beyond = np.maximum(d_m - self.travel_m, 0.0)
-        return np.interp(d_m, self.deflection_m, table) + self.lock_stiffness_n_m * beyond
-
     @classmethod
     def power_law(cls, *, preload_n: float, max_force_n: float, travel_m: float, unloading_ratio: float,
                   lock_stiffness_n_m: float, exponent: float = 2.0, points: int = 41) -> "GearCurve":
@@ -51,33 +41,23 @@ class GearCurve:
 
 
 class Connections:
-    """All connections of a train (vectorised): slack, gears, hysteresis state, per-step extremes."""
+    """State of all connections of a train: slack, gears, hysteresis (force magnitude, gear deflection and
+    side at the last step). The force law itself is compiled (``kern_dynamics.connection_force``)."""
 
     def __init__(self, slack_m: np.ndarray, curve: GearCurve, *, gears: int, transition_stiffness_n_m: float,
                  damping_n_s_m: float):
-        self.slack_half_m = 0.5 * np.asarray(slack_m, dtype=float)
+        self.slack_half_m = 0.5 * np.ascontiguousarray(slack_m, dtype=float)
         self.curve = curve
-        self.gears = gears
-        self.k_t = transition_stiffness_n_m
-        self.c = damping_n_s_m
+        self.gears = float(gears)
+        self.k_t = float(transition_stiffness_n_m)
+        self.c = float(damping_n_s_m)
         n = self.slack_half_m.size
         self.g_n = np.zeros(n)            # force magnitude carried by the gears (hysteresis state)
-        self.d_prev_m = np.zeros(n)       # gear deflection at the last committed step
-        self.sign_prev = np.zeros(n)
+        self.d_prev_m = np.zeros(n)       # gear deflection at the last step
+        self.sign_prev = np.zeros(n)      # side at the last step: +1 draft, -1 buff, 0 in the slack
 
-    def force(self, e_m: np.ndarray, e_dot_m_s: np.ndarray, commit: bool) -> np.ndarray:
-        """Connection force, tension positive. ``commit`` stores the hysteresis state (end of a step)."""
-        mag = np.abs(e_m)
-        sign = np.sign(e_m)
-        d = np.maximum(mag - self.slack_half_m, 0.0) / self.gears
-        engaged = d > 0.0
-        # a change of side passes through the slack: the gears start unloaded
-        g0 = np.where(sign == self.sign_prev, self.g_n, 0.0)
-        d0 = np.where(sign == self.sign_prev, self.d_prev_m, 0.0)
-        g = np.clip(g0 + self.k_t * (d - d0), self.curve.unloading(d), self.curve.loading(d))
-        g = np.where(engaged, g, 0.0)
-        lock = d > self.curve.travel_m
-        f = sign * g + np.where(engaged, self.c * e_dot_m_s, 0.0) * np.where(lock, 1.0, 0.1)
-        if commit:
-            self.g_n, self.d_prev_m, self.sign_prev = g, d, np.where(engaged, sign, 0.0)
-        return f
+    def kernel_args(self):
+        cv = self.curve
+        return (self.slack_half_m, self.gears, np.ascontiguousarray(cv.deflection_m, dtype=float),
+                np.ascontiguousarray(cv.loading_n, dtype=float), np.ascontiguousarray(cv.unloading_n, dtype=float),
+                float(cv.lock_stiffness_n_m), self.k_t, self.c, self.g_n, self.d_prev_m, self.sign_prev)

@@ -27,6 +27,11 @@ class Track:
         g = self.grade_percent[np.clip(idx, 0, None)]
         return np.where(idx < 0, 0.0, g)
 
+    def curve_table(self) -> np.ndarray:
+        """Rows [start, transition, arc, radius] for the compiled dynamics."""
+        rows = [(c.start_m, c.transition_m, c.arc_m, c.radius_m) for c in self.curves]
+        return np.array(rows, dtype=np.float64).reshape(len(rows), 4)
+
     def curvature_at(self, position_m: np.ndarray) -> np.ndarray:
         """|1/R| [1/m], ramping linearly over each transition."""
         k = np.zeros_like(np.asarray(position_m, dtype=float))

@@ -1,0 +1,153 @@
+"""Compiled (numba) round of the longitudinal dynamics (model in ``dynamics.py`` and ``draft_gear.py``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+V_EPS_M_S = 0.05      # [A] speed below which resistances and brake fade linearly (friction causes no motion)
+
+# packed traction law: [kind, max_traction, power, max_brake, brake_power, fade, v_db_min, v_db_max]
+TL_KIND, TL_FMAX, TL_P, TL_BMAX, TL_BP, TL_FADE, TL_VDBMIN, TL_VDBMAX = range(8)
+KIND_HXD1, KIND_BENCHMARK = 0.0, 1.0
+# packed brake law: [area, spring, ratio, efficiency, mu_k, mu_a, mu_b]
+BL_AREA, BL_SPRING, BL_RATIO, BL_EFF, BL_MUK, BL_MUA, BL_MUB = range(7)
+
+
+@njit(cache=True)
+def _interp(x, xs, ys):
+    n = xs.size
+    if x <= xs[0]:
+        return ys[0]
+    if x >= xs[n - 1]:
+        return ys[n - 1]
+    k = np.searchsorted(xs, x) - 1
+    w = (x - xs[k]) / (xs[k + 1] - xs[k])
+    return ys[k] + w * (ys[k + 1] - ys[k])
+
+
+@njit(cache=True)
+def _grade(pos, g_start, g_pct):
+    k = np.searchsorted(g_start, pos, side="right") - 1
+    return 0.0 if k < 0 else g_pct[k]
+
+
+@njit(cache=True)
+def _curvature(pos, curves):
+    """|1/R| at pos; curves rows: [start, transition, arc, radius]."""
+    k = 0.0
+    for c in range(curves.shape[0]):
+        s = pos - curves[c, 0]
+        tr, arc = curves[c, 1], curves[c, 2]
+        if 0.0 < s < 2.0 * tr + arc:
+            ramp = min(s / tr, (2.0 * tr + arc - s) / tr, 1.0)
+            k += ramp / abs(curves[c, 3])
+    return k
+
+
+@njit(cache=True)
+def loco_force(v, d_trac, d_brake, tl):
+    """Traction (+) or electric/dynamic brake (-) force of a locomotive at speed v [m/s]."""
+    va = max(abs(v), 0.1)
+    if tl[TL_KIND] == KIND_BENCHMARK:
+        # benchmark law (ltd_benchmark.md): traction F = d Te while F v < d^2 P; dynamic brake by speed band
+        trac = d_trac * tl[TL_FMAX]
+        if trac * va > d_trac * d_trac * tl[TL_P]:
+            trac = d_trac * d_trac * tl[TL_P] / va
+        bmax, vmin, vmax = tl[TL_BMAX], tl[TL_VDBMIN], tl[TL_VDBMAX]
+        if va <= vmin:
+            full = va / vmin * bmax
+        elif va <= vmax:
+            full = bmax - 10.0 * va
+        else:
+            full = tl[TL_BP] / va
+        brake = d_brake * full
+    else:
+        trac = d_trac * min(tl[TL_FMAX], tl[TL_P] / va)
+        brake = d_brake * min(tl[TL_BMAX], tl[TL_BP] / va) * min(abs(v) / tl[TL_FADE], 1.0)
+    return trac - brake * (1.0 if v >= 0.0 else -1.0)
+
+
+@njit(cache=True)
+def connection_force(e, e_dot, i, slack_half, gears, gd, gl, gu, k_lock, k_t, damp, g_state, d_state, s_state, commit):
+    """Force of connection i, tension positive (transition law in draft_gear.py)."""
+    mag = abs(e)
+    sign = 1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0)
+    d = max(mag - slack_half[i], 0.0) / gears
+    if d <= 0.0:
+        if commit:
+            g_state[i], d_state[i], s_state[i] = 0.0, 0.0, 0.0
+        return 0.0
+    same = sign == s_state[i]
+    g0 = g_state[i] if same else 0.0
+    d0 = d_state[i] if same else 0.0
+    travel = gd[gd.size - 1]
+    beyond = max(d - travel, 0.0)
+    lo = _interp(d, gd, gu) + k_lock * beyond
+    hi = _interp(d, gd, gl) + k_lock * beyond
+    g = min(max(g0 + k_t * (d - d0), lo), hi)
+    if commit:
+        g_state[i], d_state[i], s_state[i] = g, d, sign
+    c = damp if beyond > 0.0 else 0.1 * damp
+    return sign * g + c * e_dot
+
+
+@njit(cache=True)
+def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb, rc, curve_coef,
+                   g_start, g_pct, curves, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
+                   g_state, d_state, s_state, loco_idx, d_trac, d_brake, tl, wagon_idx, bc, bl,
+                   f_conn, f_brake, f_trac, max_t, max_c, max_t_ns, max_c_ns, energy):
+    """n_sub semi-implicit Euler steps. ``energy`` accumulates [traction work, resistance + brake
+    dissipation, work into connections, work against grade] in J."""
+    n = x.size
+    acc = np.empty(n)
+    f_res = np.empty(n)
+    for sub in range(n_sub):
+        for i in range(n):
+            acc[i] = 0.0
+            f_trac[i] = 0.0
+            f_brake[i] = 0.0
+        for j in range(loco_idx.size):
+            i = loco_idx[j]
+            f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl)
+        for j in range(wagon_idx.size):
+            i = wagon_idx[j]
+            shoe = max(bc[j] * bl[BL_AREA] - bl[BL_SPRING], 0.0) * bl[BL_RATIO] * bl[BL_EFF]
+            vk = abs(v[i]) * 3.6
+            mu = bl[BL_MUK] * (vk + bl[BL_MUA]) / (bl[BL_MUB] * vk + bl[BL_MUA])
+            f_brake[i] = shoe * mu * min(max(v[i] / V_EPS_M_S, -1.0), 1.0)
+        w_grade = 0.0
+        for i in range(n):
+            centre = x[i] - 0.5 * length[i]
+            vk = abs(v[i]) * 3.6
+            fade = min(max(v[i] / V_EPS_M_S, -1.0), 1.0)
+            basic = (ra[i] + rb[i] * vk + rc[i] * vk * vk) * weight[i] / 1000.0
+            curve = curve_coef * _curvature(centre, curves) * weight[i] / 1000.0
+            f_res[i] = (basic + curve) * fade
+            f_grade = weight[i] * math.sin(math.atan(_grade(centre, g_start, g_pct) / 100.0))
+            acc[i] = f_trac[i] - f_brake[i] - f_res[i] - f_grade
+            w_grade += f_grade * v[i]
+        for i in range(n - 1):
+            e = (x[i] - length[i]) - x[i + 1]
+            f = connection_force(e, v[i] - v[i + 1], i, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
+                                 g_state, d_state, s_state, True)
+            f_conn[i] = f
+            acc[i] -= f
+            acc[i + 1] += f
+        t_end = t0_ns + (sub + 1) * dt_sub_ns
+        for i in range(n - 1):
+            f = f_conn[i]
+            energy[2] += f * (v[i] - v[i + 1]) * dt
+            if f > max_t[i]:
+                max_t[i], max_t_ns[i] = f, t_end
+            if -f > max_c[i]:
+                max_c[i], max_c_ns[i] = -f, t_end
+        for i in range(n):
+            energy[0] += f_trac[i] * v[i] * dt
+            energy[1] += (f_res[i] + f_brake[i]) * v[i] * dt
+        energy[3] += w_grade * dt
+        for i in range(n):
+            v[i] += acc[i] / m[i] * dt
+            x[i] += v[i] * dt
