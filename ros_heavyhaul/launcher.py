@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -97,6 +98,8 @@ class Graph:
                 lease.release()
         stats_path = run_dir / "coordinator.json"
         stats = json.loads(stats_path.read_text()) if stats_path.exists() else {}
+        if status == "completed" and not os.environ.get("HEAVYHAUL_KEEP_LOGS"):
+            shutil.rmtree(run_dir, ignore_errors=True)      # logs are kept when a run fails
         return GraphResult(status, self.bag, run_dir, lease.domain_id, stats, time.perf_counter() - wall0,
                            {n: p.returncode for n, p in self.procs.items()})
 

@@ -1,0 +1,41 @@
+"""Shared test helpers. Graph tests start real node processes; each run locks its own ROS domain
+(ros_heavyhaul.domains), so parallel test runs and other runs on the machine never cross-talk."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+HEAVYHAUL = [sys.executable, "-m", "ros_heavyhaul.cli"]
+
+
+@pytest.fixture
+def scenario_dir() -> Path:
+    return SCENARIOS
+
+
+def run_cli(*args, timeout=600, check=False, **kw) -> subprocess.CompletedProcess:
+    proc = subprocess.run([*HEAVYHAUL, *map(str, args)], capture_output=True, text=True, timeout=timeout,
+                          cwd=ROOT, **kw)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"heavyhaul {' '.join(map(str, args))} failed ({proc.returncode}):\n"
+                             f"{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def node_processes(marker: str) -> list[str]:
+    """Command lines of live processes whose command line contains ``marker``."""
+    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
+    return [line for line in out.splitlines() if marker in line and "ps -eo" not in line]
+
+
+@pytest.fixture(autouse=True)
+def _no_env_leak(monkeypatch):
+    monkeypatch.setenv("PYTHONUNBUFFERED", "1")
+    yield

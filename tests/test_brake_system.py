@@ -1,0 +1,65 @@
+"""Brake system physics through the in-process schedule: stand cases, air-mass conservation."""
+
+import numpy as np
+import pytest
+
+from ros_heavyhaul.commands import Command
+from ros_heavyhaul.model import build_model
+from ros_heavyhaul.scenario import load_scenario
+from ros_heavyhaul.schedule import InprocGraph
+
+
+def run(path, *overrides, every=10):
+    model = build_model(load_scenario(path, list(overrides)))
+    graph = InprocGraph(model)
+    rows = []
+    for k in range(model.timing.n_rounds):
+        t_ns = k * model.timing.dt_ns
+        st = graph.round(k, model.script.at(t_ns, Command()))
+        if k % every == 0 or k == model.timing.n_rounds - 1:
+            rows.append((t_ns + model.timing.dt_ns, st))
+    return model, graph, rows
+
+
+def series(rows, fn):
+    return np.array([r[0] for r in rows]) * 1e-9, np.array([fn(r[1]) for r in rows])
+
+
+@pytest.fixture(scope="module")
+def stand(scenario_dir=None):
+    from conftest import SCENARIOS
+    return run(SCENARIOS / "stand_single_wagon.yaml")
+
+
+def test_stand_initial_charging(stand):
+    _, _, rows = stand
+    t, ar = series(rows, lambda s: s.brakes[1].aux_reservoir_pa[0])
+    before = t < 150.0
+    # the auxiliary reservoir charges monotonically (1 kPa tolerance for the thermal transient) ...
+    assert np.all(np.diff(ar[before]) > -1e3)
+    # ... from empty to within 10 kPa of the 600 kPa set pressure before the application
+    assert ar[0] < 100e3
+    assert ar[before][-1] == pytest.approx(600e3, abs=10e3)
+
+
+def test_stand_service_applies_and_laps(stand):
+    _, _, rows = stand
+    t, bc = series(rows, lambda s: s.brakes[1].brake_cylinder_pa[0])
+    applied = (t > 160.0) & (t < 200.0)
+    assert bc[t < 150.0].max() < 1e3                       # released while charging
+    assert bc[applied].min() > 50e3                         # a 50 kPa reduction applies the brake
+    late = (t > 190.0) & (t < 200.0)
+    assert np.ptp(bc[late]) < 5e3                           # lap: the cylinder holds (thermal drift only)
+    assert bc[-1] < 10e3                                    # and releases after the release command
+
+
+def test_air_mass_is_conserved_over_a_whole_run():
+    """Pipe cells, chambers and reservoirs plus what left through exhausts minus what came in from
+    supplies stay constant (unsplit model; service, EOT exhaust, release with the tail charger)."""
+    from conftest import SCENARIOS
+    model, graph, rows = run(SCENARIOS / "test_small.yaml", "brake.submodels=1", "brake.tail_charger=true",
+                             "duration_s=4.0")
+    total = [r[1].brakes[1].air_mass_kg + r[1].brakes[1].air_mass_out_kg for r in rows]
+    assert np.ptp(total) / total[0] < 1e-12
+    # the run did move air: exhausts and supplies are far from zero
+    assert abs(rows[-1][1].brakes[1].air_mass_out_kg) > 1e-3

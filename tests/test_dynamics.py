@@ -1,0 +1,129 @@
+"""Longitudinal dynamics against closed forms, an energy balance and step convergence."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ros_heavyhaul.draft_gear import Connections, GearCurve
+from ros_heavyhaul.dynamics import DavisResistance, TractionLaw, TrainDynamics
+from ros_heavyhaul.parameters import GRAVITY_M_S2
+from ros_heavyhaul.track import Track
+
+G = GRAVITY_M_S2
+
+
+def linear_gear(k_n_m, travel_m=1.0):
+    d = np.linspace(0.0, travel_m, 11)
+    return GearCurve(d, k_n_m * d, k_n_m * d, lock_stiffness_n_m=k_n_m)
+
+
+def train(masses, *, v0=0.0, davis=(0.0, 0.0, 0.0), grade_pct=0.0, gear=None, slack=0.0, locos=(),
+          traction=None, damping=0.0):
+    n = len(masses)
+    gear = gear or linear_gear(1e7)
+    conn = Connections(np.full(max(n - 1, 0), slack), gear, gears=1, transition_stiffness_n_m=1e12,
+                       damping_n_s_m=damping)
+    res = DavisResistance(np.full(n, davis[0]), np.full(n, davis[1]), np.full(n, davis[2]))
+    track = Track(np.array([-1e12]), np.array([grade_pct]))
+    traction = traction or TractionLaw(0.0, 0.0, 0.0, 0.0)
+    return TrainDynamics(np.array(masses, float), np.full(n, 10.0), conn, track, res, front_position_m=0.0,
+                         speed_m_s=v0, loco_index=list(locos), traction=traction, brake_law=None, wagon_index=[])
+
+
+def advance(dyn, t_s, dt_ms=1.0, rounds_per_call=10):
+    dt_ns = int(dt_ms * 1e6) * rounds_per_call
+    k = 0
+    out = None
+    while k * dt_ns < t_s * 1e9:
+        out = dyn.advance_round(k + 1, k * dt_ns, dt_ns, rounds_per_call)
+        k += 1
+    return out
+
+
+def test_vehicle_stops_under_a_constant_force():
+    """Davis a only: a constant retarding force a*W/1000; stopping distance v0^2 / (2 a g / 1000)."""
+    v0, a_n_kn = 20.0, 20.0
+    dyn = train([100e3], v0=v0, davis=(a_n_kn, 0.0, 0.0))
+    advance(dyn, 110.0)
+    decel = a_n_kn / 1000.0 * G
+    expected = v0 ** 2 / (2 * decel)
+    assert abs(dyn.v[0]) < 1e-3
+    # 0.1 %: the last 5 cm/s fade linearly (no stick-slip at rest), which adds ~ (0.05)^2/(2 a) = 0.6 mm
+    assert dyn.x[0] == pytest.approx(expected, rel=1e-3)
+
+
+def test_two_masses_on_a_linear_spring_oscillate_at_the_closed_form_period():
+    m1, m2, k = 100e3, 60e3, 2e7
+    dyn = train([m1, m2], gear=linear_gear(k))
+    dyn.v[:] = [0.05, 0.0]
+    forces, times = [], []
+    dt_ns = 100_000                       # 0.1 ms steps, 1 ms rounds
+    for r in range(2000):
+        dyn.advance_round(r + 1, r * 10 * dt_ns, 10 * dt_ns, 10)
+        forces.append(dyn.f_coupler[0])
+        times.append((r + 1) * 1e-3)
+    f = np.array(forces)
+    crossings = [times[i] for i in range(1, f.size) if f[i - 1] < 0 <= f[i]]
+    period = np.mean(np.diff(crossings))
+    expected = 2 * math.pi * math.sqrt(m1 * m2 / (k * (m1 + m2)))
+    assert period == pytest.approx(expected, rel=5e-3)     # 1 ms sampling of a ~0.35 s period
+
+
+def test_balancing_speed_on_a_grade_under_davis_resistance():
+    m, p_w = 200e3, 2.0e6
+    davis, grade = (1.2, 0.0065, 0.000279), 0.6
+    w = m * G
+
+    def net(v):
+        vk = v * 3.6
+        return p_w / v - (davis[0] + davis[1] * vk + davis[2] * vk * vk) * w / 1000 - w * math.sin(math.atan(grade / 100))
+
+    lo, hi = 1.0, 60.0
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if net(mid) > 0 else (lo, mid)
+    v_star = 0.5 * (lo + hi)
+    dyn = train([m], v0=v_star * 0.8, davis=davis, grade_pct=grade, locos=[0],
+                traction=TractionLaw(1e9, p_w, 0.0, 0.0))
+    dyn.set_inputs(None, [1.0], [0.0])
+    advance(dyn, 1500.0, rounds_per_call=100)
+    assert dyn.v[0] == pytest.approx(v_star, rel=1e-3)
+
+
+def _braked_train(dt_ms):
+    """Ten vehicles with friction gears and slack; the lead brakes hard electrically from 20 m/s."""
+    gear = GearCurve.power_law(preload_n=100e3, max_force_n=2.27e6, travel_m=0.083, unloading_ratio=0.2,
+                               lock_stiffness_n_m=5e8)
+    dyn = train([200e3] + [100e3] * 9, v0=20.0, gear=gear, slack=0.0095, locos=[0], damping=2e5,
+                traction=TractionLaw(0.0, 0.0, 461e3, 9.6e6), davis=(0.9, 0.005, 0.0001))
+    dyn.conn.gears = 2.0
+    dyn.conn.k_t = 2e8
+    dyn.set_inputs(None, [0.0], [1.0])
+    advance(dyn, 6.0, dt_ms=dt_ms, rounds_per_call=int(round(10 / dt_ms)))
+    return dyn
+
+
+def test_coupler_force_converges_with_the_step():
+    ref = _braked_train(0.125).max_c.max()
+    errs = [abs(_braked_train(dt).max_c.max() - ref) for dt in (1.0, 0.5, 0.25)]
+    assert errs[0] / ref < 0.02           # 1 ms (the study's step) within 2 % of the 0.125 ms reference
+    assert errs[2] < errs[0]
+
+
+def test_energy_balance():
+    """Traction work = kinetic + potential change + resistance/brake dissipation + work into draft gears."""
+    gear = GearCurve.power_law(preload_n=100e3, max_force_n=2.27e6, travel_m=0.083, unloading_ratio=0.2,
+                               lock_stiffness_n_m=5e8)
+    dyn = train([200e3] + [100e3] * 9, v0=5.0, gear=gear, slack=0.0095, locos=[0], damping=2e5,
+                traction=TractionLaw(400e3, 5e6, 0.0, 0.0), davis=(0.9, 0.005, 0.0001), grade_pct=0.4)
+    dyn.conn.gears = 2.0
+    ke0 = 0.5 * np.sum(dyn.m * dyn.v ** 2)
+    dyn.set_inputs(None, [1.0], [0.0])
+    advance(dyn, 60.0)
+    ke1 = 0.5 * np.sum(dyn.m * dyn.v ** 2)
+    w_trac, w_res, w_gear, w_grade = dyn.energy_j
+    balance = w_trac - (ke1 - ke0) - w_res - w_gear - w_grade
+    # explicit accounting with the step's start speeds: O(dt) error, well under 0.5 % of the traction work
+    assert abs(balance) < 5e-3 * w_trac
+    assert w_gear > 0.0
