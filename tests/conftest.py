@@ -31,8 +31,8 @@ def run_cli(*args, timeout=600, check=False, **kw) -> subprocess.CompletedProces
 
 def node_processes(marker: str) -> list[str]:
     """Command lines of live processes whose command line contains ``marker``."""
-    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
-    return [line for line in out.splitlines() if marker in line and "ps -eo" not in line]
+    out = subprocess.run(["ps", "-eww", "-o", "pid,args"], capture_output=True, text=True).stdout
+    return [line for line in out.splitlines() if marker in line and "ps -eww" not in line]
 
 
 @pytest.fixture(autouse=True)

@@ -1,0 +1,99 @@
+"""Bags: standard rosbag2/MCAP (read back by rosbags and by the mcap reader), report round trip, size."""
+
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from rosbags.rosbag2 import Reader
+
+from conftest import SCENARIOS, run_cli
+from ros_heavyhaul.inproc import run_inproc
+from ros_heavyhaul.model import build_model
+from ros_heavyhaul.report import report_bag
+from ros_heavyhaul.scenario import load_scenario
+
+REPORT_KEYS = {
+    "scenario", "sim_time_s", "vehicles", "vehicle_kinds", "wagons", "brake", "couplers", "lead", "run"}
+BRAKE_KEYS = {"threshold_kpa", "application_command_s", "release_command_s", "wagon_brake_start_s",
+              "wagon_release_start_s", "wagon_bc_final_kpa", "wagon_bc_max_kpa", "wagon_bp_final_kpa"}
+COUPLER_KEYS = {"max_tension_kn", "max_compression_kn", "largest_tension", "largest_compression",
+                "mean_max_tension_kn", "mean_max_compression_kn"}
+
+
+@pytest.fixture(scope="module")
+def small_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp("bags") / "small"
+    rc = run_cli("run", SCENARIOS / "test_small.yaml", "--inproc", "--bag", bag, "--quiet",
+                 "--json", bag.parent / "during.json")
+    assert rc.returncode == 0, rc.stderr
+    return bag
+
+
+def test_bag_is_standard_rosbag2_mcap(small_bag):
+    with Reader(small_bag) as reader:
+        topics = {c.topic: c for c in reader.connections}
+        assert "/train/state" in topics and "/brake/submodel_1/states" in topics and "/clock" in topics
+        for c in reader.connections:
+            assert c.msgdef.format.name == "MSG" and c.msgdef.data     # full ros2msg definitions carried
+            assert c.ext.serialization_format == "cdr"
+            assert c.ext.offered_qos_profiles                        # per-topic QoS metadata
+        assert reader.message_count > 0
+    mcap_file = next(small_bag.glob("*.mcap"))
+    with open(mcap_file, "rb") as f:
+        summary = make_reader(f).get_summary()
+        assert summary.statistics.message_count > 0
+        assert {s.encoding for s in summary.schemas.values()} == {"ros2msg"}
+        assert {c.message_encoding for c in summary.channels.values()} == {"cdr"}
+    with open(mcap_file, "rb") as f:
+        assert make_reader(f).get_header().profile == "ros2"
+
+
+def test_report_has_the_stable_keys_and_matches_the_run(small_bag):
+    rep = report_bag(small_bag)
+    assert REPORT_KEYS <= set(rep) and BRAKE_KEYS <= set(rep["brake"]) and COUPLER_KEYS <= set(rep["couplers"])
+    assert rep["vehicles"] == 26 and rep["wagons"] == 24 and len(rep["brake"]["wagon_bc_final_kpa"]) == 24
+    assert len(rep["couplers"]["max_tension_kn"]) == 25
+    assert rep["brake"]["application_command_s"] == pytest.approx(0.1)
+    assert rep["brake"]["release_command_s"] == pytest.approx(2.0)
+    # the report written during the run and the one recomputed from the bag are the same
+    during = json.loads((small_bag.parent / "during.json").read_text())
+    assert during == json.loads(json.dumps(rep))
+
+
+def test_bag_extremes_are_those_of_every_integration_step():
+    """The recorded per-coupler maxima equal the in-memory maxima of the run (not the 20 Hz samples)."""
+    sc = load_scenario(SCENARIOS / "test_small.yaml", ["duration_s=1.5"])
+    model = build_model(sc)
+    from ros_heavyhaul.commands import Command
+    from ros_heavyhaul.schedule import InprocGraph
+    g = InprocGraph(model)
+    for k in range(model.timing.n_rounds):
+        g.round(k, model.script.at(k * model.timing.dt_ns, Command()))
+    import tempfile
+    from pathlib import Path
+    with tempfile.TemporaryDirectory() as d:
+        run_inproc(model, Path(d) / "b", quiet=True)
+        rep = report_bag(Path(d) / "b")
+    assert np.allclose(np.array(rep["couplers"]["max_compression_kn"]) * 1e3, g.states.train.max_compression_n)
+    bc = np.concatenate([o.brake_cylinder_max_pa for o in g.states.brakes.values()])
+    assert np.allclose(np.array(rep["brake"]["wagon_bc_max_kpa"]) * 1e3, bc)
+
+
+def test_full_train_recording_stays_under_50_mb_per_100_s(tmp_path):
+    sc = load_scenario(SCENARIOS / "validation_50kpa.yaml", ["duration_s=4"])
+    run_inproc(build_model(sc), tmp_path / "v", quiet=True)
+    size = sum(p.stat().st_size for p in (tmp_path / "v").iterdir())
+    per_100_s = size / 4.0 * 100.0
+    assert per_100_s < 50e6, f"{per_100_s / 1e6:.1f} MB per 100 s at the default rates"
+
+
+def test_report_command_reads_the_bag_alone(small_bag, tmp_path):
+    out = run_cli("report", small_bag, "--json", tmp_path / "r.json", "--plots", tmp_path / "plots")
+    assert out.returncode == 0, out.stderr
+    assert "largest compression" in out.stdout
+    assert json.loads((tmp_path / "r.json").read_text())["scenario"] == "test_small"
+    pngs = sorted(p.name for p in (tmp_path / "plots").glob("*.png"))
+    assert pngs == ["test_small_coupler_extremes.png", "test_small_pressures.png"]
+    bad = run_cli("report", tmp_path)
+    assert bad.returncode == 2 and "not a rosbag2 directory" in bad.stderr
