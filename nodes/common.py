@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import array
 import json
+import os
 import signal
 import sys
 import time
@@ -20,7 +21,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 from builtin_interfaces.msg import Time
 from heavyhaul_msgs import msg as hmsg
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -149,6 +150,26 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt
 
 
+def make_executor():
+    """The executor every node spins: rclpy's SingleThreadedExecutor. HEAVYHAUL_EXECUTOR=events selects
+    the experimental EventsExecutor of Jazzy, which is not yet usable here: a first try hung the graph
+    at discovery and did not react to SIGINT (under investigation for the exchange-speed work)."""
+    if os.environ.get("HEAVYHAUL_EXECUTOR", "single") != "events":
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def spin_until_finished(node) -> None:
+    executor = make_executor()
+    executor.add_node(node)
+    try:
+        executor.spin_until_future_complete(node.finished)
+    finally:
+        executor.remove_node(node)
+        executor.shutdown()
+
+
 def run_node(make_node) -> int:
     """Process entry: init, spin until the coordinator's stop, always destroy and shut down."""
     signal.signal(signal.SIGTERM, _terminate)
@@ -156,7 +177,7 @@ def run_node(make_node) -> int:
     node = None
     try:
         node = make_node()
-        rclpy.spin_until_future_complete(node, node.finished)
+        spin_until_finished(node)
         return 0
     except (KeyboardInterrupt, ExternalShutdownException):
         return 130

@@ -14,7 +14,7 @@ from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 
-from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, node_args
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, node_args, spin_until_finished
 from ros_heavyhaul import codec
 from ros_heavyhaul.commands import Command
 from ros_heavyhaul.graph_plan import COORDINATOR, expected_subscribers, lockstep_names
@@ -163,7 +163,7 @@ def main(argv=None) -> int:
     node = CoordinatorNode(load_model(args.scenario_json), run_dir)
     try:
         try:
-            rclpy.spin_until_future_complete(node, node.finished)
+            spin_until_finished(node)
         except (KeyboardInterrupt, ExternalShutdownException):
             reason = run_dir / "failure.txt"
             node.finish(reason.read_text().strip() if reason.exists() else "interrupted: stopped by the user")

@@ -19,7 +19,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
-from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args, spin_until_finished
 from ros_heavyhaul.graph_plan import RECORDER, plan, topics
 from ros_heavyhaul.recording import BagWriter, Decimator, recording_rates
 from ros_heavyhaul.runmeta import run_metadata
@@ -108,7 +108,7 @@ def main(argv=None) -> int:
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     node = RecorderNode(load_model(args.scenario_json), Path(args.bag))
     try:
-        rclpy.spin_until_future_complete(node, node.finished)
+        spin_until_finished(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         reason = Path(args.scenario_json).parent / "failure.txt"
         node.close(reason.read_text().strip() if reason.exists() else "interrupted")
