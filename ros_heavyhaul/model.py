@@ -177,5 +177,12 @@ def build_model(sc: dict) -> Model:
     if sc["brake"]["enabled"] and not 1 <= n_sub <= max(n_wagons, 1):
         raise ValueError(f"{sc['_file']}: brake.submodels = {n_sub} must be between 1 and the {n_wagons} wagons")
     spans = split_submodels(consist, layout, n_sub) if sc["brake"]["enabled"] and n_wagons else []
-    return Model(sc, consist, layout, spans, Timing.from_scenario(sc), Script.from_scenario(sc), bp,
-                 sc["brake"]["set_pressure_kpa"] * 1e3, bool(sc["brake"]["enabled"] and n_wagons))
+    model = Model(sc, consist, layout, spans, Timing.from_scenario(sc), Script.from_scenario(sc), bp,
+                  sc["brake"]["set_pressure_kpa"] * 1e3, bool(sc["brake"]["enabled"] and n_wagons))
+    from .graph_plan import topics
+    known = topics(model)
+    for topic in sc["recording"]["topic_rates_hz"]:
+        if topic not in known:
+            raise ValueError(f"{sc['_file']}: recording.topic_rates_hz.{topic}: no such topic in this run "
+                             f"(topics: {', '.join(known)})")
+    return model

@@ -88,7 +88,9 @@ class Decimator:
 
 def recording_rates(sc: dict) -> tuple[dict[str, float], float]:
     rec = sc["recording"]
-    return {"/clock": rec["clock_rate_hz"], "/driver_command": 1e9, "/lockstep/command": 1e9}, rec["rate_hz"]
+    rates = {"/clock": rec["clock_rate_hz"], **{t: float(hz) for t, hz in rec["topic_rates_hz"].items()}}
+    rates.update({"/driver_command": 1e9, "/lockstep/command": 1e9})      # commands: every one
+    return rates, rec["rate_hz"]
 
 
 class BagWriter:

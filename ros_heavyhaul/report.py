@@ -80,12 +80,11 @@ def lead_section(data: RunData) -> dict:
     t = data.train_t_ns * 1e-9
     x = data.position_m[:, 0]
     v = data.speed_m_s[:, 0]
-    rng = data.meta.get("scenario_data", {}).get("evaluation", None)
-    sel = np.ones_like(x, dtype=bool)
-    if rng:
-        sel = (x >= rng["from_m"]) & (x <= rng["to_m"])
+    rng = data.meta["scenario_data"]["evaluation"]
+    sel = (x >= rng["from_m"]) & (x <= rng["to_m"])
     if not sel.any():
-        sel[:] = True
+        return {"max_speed_kmh": None, "avg_speed_kmh": None, "final_speed_kmh": _num(v[-1] * 3.6),
+                "distance_m": _num(x[-1] - x[0])}
     ts, xs = t[sel], x[sel]
     dur = ts[-1] - ts[0]
     return {"max_speed_kmh": _num(v[sel].max() * 3.6),

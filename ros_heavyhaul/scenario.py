@@ -82,8 +82,13 @@ SCHEMA: dict[str, Any] = {
     },
     "recording": {
         "rate_hz": F(float, 10.0, 0.001, 1e6, doc="default recording rate of state topics"),
-        "boundary_rate_hz": F(float, 10.0, 0.001, 1e6, doc="recording rate of /brake/states' boundaries"),
-        "clock_rate_hz": F(float, 10.0, 0.001, 1e6),
+        "clock_rate_hz": F(float, 10.0, 0.001, 1e6, doc="recording rate of /clock"),
+        "topic_rates_hz": F(dict, {}, doc="per-topic recording rates, e.g. {/train/state: 100}; "
+                                          "commands are always recorded in full"),
+    },
+    "evaluation": {
+        "from_m": F(float, -1e9, -1e9, 1e9, doc="lead statistics only while the lead is past this position"),
+        "to_m": F(float, 1e9, -1e9, 1e9, doc="... and before this one (the benchmark: 3 km to 50 km)"),
     },
     "graph": {
         "network": F(str, "localhost", choices=("localhost", "subnet"),
@@ -184,6 +189,12 @@ def load_scenario(path: str | Path, overrides: list[str] | tuple[str, ...] = ())
     if times != sorted(times):
         raise ScenarioError(f"{where}: commands.script: times must not decrease")
     sc["commands"]["script"] = script
+    for topic, hz in sc["recording"]["topic_rates_hz"].items():
+        key = f"recording.topic_rates_hz.{topic}"
+        if not isinstance(topic, str) or not topic.startswith("/"):
+            raise ScenarioError(f"{where}: {key}: topic names start with '/'")
+        if isinstance(hz, bool) or not isinstance(hz, (int, float)) or not 0.001 <= hz <= 1e6:
+            raise ScenarioError(f"{where}: {key}: {hz!r} is not a rate in [0.001, 1e6] Hz")
     sc["_file"] = where
     return sc
 

@@ -57,6 +57,15 @@ def test_set_overrides_are_checked_like_the_file():
         load_scenario(SCENARIOS / "test_small.yaml", ["brake.submodels=0"])
 
 
+def test_recording_rates_per_topic(tmp_path):
+    sc = load_scenario(SCENARIOS / "test_small.yaml", ["recording.topic_rates_hz={/train/state: 100}"])
+    build_model(sc)
+    with pytest.raises(ValueError, match="recording.topic_rates_hz./nope: no such topic"):
+        build_model(load_scenario(SCENARIOS / "test_small.yaml", ["recording.topic_rates_hz={/nope: 1}"]))
+    with pytest.raises(ScenarioError, match="recording.topic_rates_hz./train/state"):
+        load_scenario(SCENARIOS / "test_small.yaml", ["recording.topic_rates_hz={/train/state: -1}"])
+
+
 def test_model_rejects_more_submodels_than_wagons(tmp_path):
     with pytest.raises(ValueError, match="brake.submodels"):
         build_model(load_scenario(write(tmp_path, BASE + "brake:\n  submodels: 5\n")))
