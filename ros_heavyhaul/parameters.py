@@ -93,7 +93,11 @@ class ControlValveParams:
     ar_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 1.5   # [S] 25 mm x 1.5 m
     arr_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 0.5  # [S] 25 mm x 0.5 m
     # orifices and chokes (diameters) [A] unless marked: typical sizes of 120-type valves
-    charge_choke_d_m: float = 0.0016         # [A] BP -> AR charging (AR charges in ~ 2-3 min from empty)
+    charge_choke_d_m: float = 0.0010         # [A] BP -> AR charging. Also the path AR air flows back by when the
+                                             #     pipe falls slowly: time constant ~11 s near equilibrium, so a
+                                             #     fall of 10 kPa/min (stability) lags < 2 kPa and one of > 2 kPa/s
+                                             #     opens the ~19 kPa the stabilizing spring + frictions need.
+                                             #     Initial charging of an empty AR then takes ~5 min.
     arr_charge_choke_d_m: float = 0.0010     # [A] BP -> accelerated-release reservoir
     quick1_d_m: float = 0.0029               # [S] orifice II taken as the first-stage quick-service feed
     quick1_vent_d_m: float = 0.0008          # [A] QS chamber vent to atmosphere

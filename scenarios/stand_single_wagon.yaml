@@ -2,7 +2,7 @@
 # (the locomotive stands in for the test rig's supply). Charging from empty, then a 50 kPa reduction.
 name: stand_single_wagon
 description: single C80 on the stand; initial charging, 50 kPa service, release
-duration_s: 240.0
+duration_s: 600.0
 train:
   formation:
     - {vehicle: HXD1}
@@ -17,7 +17,7 @@ schedule:
 commands:
   script:
     - {t_s: 0.0, handle: release}
-    - {t_s: 150.0, handle: service, reduction_kpa: 50.0}
-    - {t_s: 200.0, handle: release}
+    - {t_s: 450.0, handle: service, reduction_kpa: 50.0}
+    - {t_s: 520.0, handle: release}
 recording:
   rate_hz: 10.0

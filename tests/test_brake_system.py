@@ -34,10 +34,10 @@ def stand(scenario_dir=None):
 def test_stand_initial_charging(stand):
     _, _, rows = stand
     t, ar = series(rows, lambda s: s.brakes[1].aux_reservoir_pa[0])
-    before = t < 150.0
+    before = t < 450.0
     # the auxiliary reservoir charges monotonically (1 kPa tolerance for the thermal transient) ...
     assert np.all(np.diff(ar[before]) > -1e3)
-    # ... from empty to within 10 kPa of the 600 kPa set pressure before the application
+    # ... from empty to within 10 kPa of the 600 kPa set pressure before the application (about 5 min)
     assert ar[0] < 100e3
     assert ar[before][-1] == pytest.approx(600e3, abs=10e3)
 
@@ -45,11 +45,12 @@ def test_stand_initial_charging(stand):
 def test_stand_service_applies_and_laps(stand):
     _, _, rows = stand
     t, bc = series(rows, lambda s: s.brakes[1].brake_cylinder_pa[0])
-    applied = (t > 160.0) & (t < 200.0)
-    assert bc[t < 150.0].max() < 1e3                       # released while charging
+    applied = (t > 460.0) & (t < 520.0)
+    assert bc[t < 450.0].max() < 1e3                       # released while charging
     assert bc[applied].min() > 50e3                         # a 50 kPa reduction applies the brake
-    late = (t > 190.0) & (t < 200.0)
-    assert np.ptp(bc[late]) < 5e3                           # lap: the cylinder holds (thermal drift only)
+    late = (t > 510.0) & (t < 520.0)
+    # lap: the cylinder holds; the AR air re-warming after its expansion re-applies a little (< 5 kPa / 10 s)
+    assert np.ptp(bc[late]) < 5e3
     assert bc[-1] < 10e3                                    # and releases after the release command
 
 
