@@ -47,6 +47,7 @@ $(KERN_STAMP): $(DEPS_STAMP) $(wildcard ros_heavyhaul/kern_*.py)
 
 bench: setup
 	$(PY) benchmarks/bench_inproc.py
+	$(PY) benchmarks/bench_inproc.py --ltd 3
 
 clean:
 	rm -rf build $(VENV) .pytest_cache

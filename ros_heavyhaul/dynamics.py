@@ -95,7 +95,7 @@ class TrainOutput:
 class TrainDynamics:
     def __init__(self, mass_kg: np.ndarray, length_m: np.ndarray, connections: Connections, track: Track,
                  resistance: DavisResistance, *, front_position_m: float, speed_m_s: float,
-                 loco_index: list[int], traction: TractionLaw, brake_law: AirBrakeLaw | None,
+                 loco_index: list[int], traction: TractionLaw | list[TractionLaw], brake_law: AirBrakeLaw | None,
                  wagon_index: list[int]):
         self.m = np.ascontiguousarray(mass_kg, dtype=float)
         self.length = np.ascontiguousarray(length_m, dtype=float)
@@ -108,7 +108,8 @@ class TrainDynamics:
         self.v = np.full(self.n, float(speed_m_s))
         self.loco_index = np.array(loco_index, dtype=np.int64)
         self.wagon_index = np.array(wagon_index if brake_law is not None else [], dtype=np.int64)
-        self.traction = traction.pack()
+        laws = traction if isinstance(traction, (list, tuple)) else [traction] * len(loco_index)
+        self.traction = np.array([law.pack() for law in laws]).reshape(len(loco_index), 8)   # one row per loco
         self.brake = brake_law.pack() if brake_law is not None else np.zeros(7)
         self.trac_demand = np.zeros(len(loco_index))
         self.eb_demand = np.zeros(len(loco_index))
@@ -122,8 +123,12 @@ class TrainDynamics:
         self.f_brake = np.zeros(self.n)
         self.f_trac = np.zeros(self.n)
         self.energy_j = np.zeros(4)      # traction work, resistance+brake dissipation, into gears, against grade
+        curves = track.curve_table()
+        curves = curves[np.argsort(curves[:, 0])] if curves.size else curves
+        # per-vehicle cursors into the grade and curve tables (trains move little per step)
         self._track_args = (np.ascontiguousarray(track.grade_start_m, dtype=float),
-                            np.ascontiguousarray(track.grade_percent, dtype=float), track.curve_table())
+                            np.ascontiguousarray(track.grade_percent, dtype=float), np.ascontiguousarray(curves),
+                            np.zeros(self.n, dtype=np.int64), np.zeros(self.n, dtype=np.int64))
 
     def deflection_m(self) -> np.ndarray:
         return (self.x[:-1] - self.length[:-1]) - self.x[1:]

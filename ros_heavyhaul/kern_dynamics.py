@@ -29,22 +29,61 @@ def _interp(x, xs, ys):
 
 
 @njit(cache=True)
-def _grade(pos, g_start, g_pct):
-    k = np.searchsorted(g_start, pos, side="right") - 1
-    return 0.0 if k < 0 else g_pct[k]
+def _grade(pos, g_start, g_pct, cursor, i):
+    """Grade [%] at pos: the row whose location is the last <= pos (level before the first). The cursor of
+    vehicle i is moved from where it was, so a step costs O(1) on a long table."""
+    k = cursor[i]
+    n = g_start.size
+    while k + 1 < n and g_start[k + 1] <= pos:
+        k += 1
+    while k > 0 and g_start[k] > pos:
+        k -= 1
+    cursor[i] = k
+    return 0.0 if g_start[k] > pos else g_pct[k]
 
 
 @njit(cache=True)
-def _curvature(pos, curves):
-    """|1/R| at pos; curves rows: [start, transition, arc, radius]."""
-    k = 0.0
-    for c in range(curves.shape[0]):
-        s = pos - curves[c, 0]
-        tr, arc = curves[c, 1], curves[c, 2]
-        if 0.0 < s < 2.0 * tr + arc:
-            ramp = min(s / tr, (2.0 * tr + arc - s) / tr, 1.0)
-            k += ramp / abs(curves[c, 3])
-    return k
+def _curvature(pos, curves, cursor, i):
+    """|1/R| at pos; curves rows [start, transition, arc, radius], sorted, not overlapping."""
+    n = curves.shape[0]
+    if n == 0:
+        return 0.0
+    c = cursor[i]
+    while c + 1 < n and curves[c, 0] + 2.0 * curves[c, 1] + curves[c, 2] <= pos:
+        c += 1
+    while c > 0 and curves[c, 0] > pos:
+        c -= 1
+    cursor[i] = c
+    s = pos - curves[c, 0]
+    tr, arc = curves[c, 1], curves[c, 2]
+    if 0.0 < s < 2.0 * tr + arc:
+        return min(s / tr, (2.0 * tr + arc - s) / tr, 1.0) / abs(curves[c, 3])
+    return 0.0
+
+
+@njit(cache=True)
+def benchmark_db(va, notch, tl):
+    """Benchmark dynamic brake at speed va for a (possibly fractional, while the notch moves) notch.
+    Notches 7-8: F = (v/v_min) DB_max below v_min, DB_max - 10 v up to v_max, P_db / v above. Notches 1-6:
+    min((v/v_min) DB_max, plateau, P_db/v) with plateau DB_max N/8.7 - 10 v (N <= 3), DB_max N/7.5 - 10 v
+    (N 4-6) [B, the reading that reproduces the paper's curves]; between 6 and 7 linear in N [A]."""
+    if notch <= 0.0:
+        return 0.0
+    bmax, vmin, vmax, pdb = tl[TL_BMAX], tl[TL_VDBMIN], tl[TL_VDBMAX], tl[TL_BP]
+    if va <= vmin:
+        full = va / vmin * bmax
+    elif va <= vmax:
+        full = bmax - 10.0 * va
+    else:
+        full = pdb / va
+    if notch >= 7.0:
+        return full
+    n = min(notch, 6.0)
+    plateau = bmax * n / (8.7 if n <= 3.0 else 7.5) - 10.0 * va
+    low = max(min(va / vmin * bmax, plateau, pdb / va), 0.0)
+    if notch <= 6.0:
+        return low
+    return low + (notch - 6.0) * (full - low)
 
 
 @njit(cache=True)
@@ -52,18 +91,11 @@ def loco_force(v, d_trac, d_brake, tl):
     """Traction (+) or electric/dynamic brake (-) force of a locomotive at speed v [m/s]."""
     va = max(abs(v), 0.1)
     if tl[TL_KIND] == KIND_BENCHMARK:
-        # benchmark law (ltd_benchmark.md): traction F = d Te while F v < d^2 P; dynamic brake by speed band
+        # benchmark law (ltd_benchmark.md): traction F = d Te while F v < d^2 P (d = N/8)
         trac = d_trac * tl[TL_FMAX]
         if trac * va > d_trac * d_trac * tl[TL_P]:
             trac = d_trac * d_trac * tl[TL_P] / va
-        bmax, vmin, vmax = tl[TL_BMAX], tl[TL_VDBMIN], tl[TL_VDBMAX]
-        if va <= vmin:
-            full = va / vmin * bmax
-        elif va <= vmax:
-            full = bmax - 10.0 * va
-        else:
-            full = tl[TL_BP] / va
-        brake = d_brake * full
+        brake = benchmark_db(va, 8.0 * d_brake, tl)
     else:
         trac = d_trac * min(tl[TL_FMAX], tl[TL_P] / va)
         brake = d_brake * min(tl[TL_BMAX], tl[TL_BP] / va) * min(abs(v) / tl[TL_FADE], 1.0)
@@ -96,7 +128,7 @@ def connection_force(e, e_dot, i, slack_half, gears, gd, gl, gu, k_lock, k_t, da
 
 @njit(cache=True)
 def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb, rc, curve_coef,
-                   g_start, g_pct, curves, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
+                   g_start, g_pct, curves, g_cursor, c_cursor, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
                    g_state, d_state, s_state, loco_idx, d_trac, d_brake, tl, wagon_idx, bc, bl,
                    f_conn, f_brake, f_trac, max_t, max_c, max_t_ns, max_c_ns, energy):
     """n_sub semi-implicit Euler steps. ``energy`` accumulates [traction work, resistance + brake
@@ -111,7 +143,7 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             f_brake[i] = 0.0
         for j in range(loco_idx.size):
             i = loco_idx[j]
-            f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl)
+            f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl[j])
         for j in range(wagon_idx.size):
             i = wagon_idx[j]
             shoe = max(bc[j] * bl[BL_AREA] - bl[BL_SPRING], 0.0) * bl[BL_RATIO] * bl[BL_EFF]
@@ -124,9 +156,9 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             vk = abs(v[i]) * 3.6
             fade = min(max(v[i] / V_EPS_M_S, -1.0), 1.0)
             basic = (ra[i] + rb[i] * vk + rc[i] * vk * vk) * weight[i] / 1000.0
-            curve = curve_coef * _curvature(centre, curves) * weight[i] / 1000.0
+            curve = curve_coef * _curvature(centre, curves, c_cursor, i) * weight[i] / 1000.0
             f_res[i] = (basic + curve) * fade
-            f_grade = weight[i] * math.sin(math.atan(_grade(centre, g_start, g_pct) / 100.0))
+            f_grade = weight[i] * math.sin(math.atan(_grade(centre, g_start, g_pct, g_cursor, i) / 100.0))
             acc[i] = f_trac[i] - f_brake[i] - f_res[i] - f_grade
             w_grade += f_grade * v[i]
         for i in range(n - 1):

@@ -230,3 +230,33 @@ class BrakeSystemParams:
 
 def area_of(diameter_m: float) -> float:
     return math.pi / 4.0 * diameter_m * diameter_m
+
+
+# ---------------------------------------------------------------- LTD benchmark [B] (ltd_benchmark.md)
+BM_LOCO1 = VehicleType(kind="locomotive", mass_kg=134e3, length_m=22.95, axles=6, has_control_valve=False)
+BM_LOCO2 = VehicleType(kind="locomotive", mass_kg=195e3, length_m=24.35, axles=6, has_control_valve=False)
+BM_WAGON1 = VehicleType(kind="wagon", mass_kg=128e3, length_m=15.00, axles=4, has_control_valve=False)
+BM_WAGON2 = VehicleType(kind="wagon", mass_kg=160e3, length_m=11.00, axles=4, has_control_valve=False)
+
+
+@dataclass(frozen=True)
+class BenchmarkLoco:
+    """Benchmark traction and dynamic brake of one locomotive type [B]."""
+
+    max_traction_n: float
+    traction_power_w: float
+    max_db_n: float
+    db_power_w: float
+    v_db_min_m_s: float = 1.39
+    v_db_max_m_s: float = 11.94
+
+
+BENCHMARK_LOCOS = {
+    "BM_LOCO1": BenchmarkLoco(600e3, 3207e3, 325e3, 3600e3),
+    "BM_LOCO2": BenchmarkLoco(850e3, 3207e3, 472e3, 5500e3),
+}
+BENCHMARK_SLACK_M = 0.010              # [B] total free slack of a coupler; drawbars have none
+BENCHMARK_LOCK_STIFFNESS_N_M = 5e8     # [A] past the measured 82.4 mm travel: stiff lock, as for the C80
+BENCHMARK_TRANSITION_N_M = 2e8         # [A] stick-slip transitional stiffness between the curves
+BENCHMARK_CURVE_N_KN_M = 6116.0 / GRAVITY_M_S2   # [B] 6116/R N per tonne = 623.4/R N/kN
+BENCHMARK_LEAD_Q = 3.2                 # [B] resistance factor of the leading locomotive (1 for the others)

@@ -34,7 +34,8 @@ class F:
 
 # list-valued fields with their item schemas
 FORMATION_ITEM = {
-    "vehicle": F(str, None, choices=("HXD1", "C80"), doc="vehicle type"),
+    "vehicle": F(str, None, choices=("HXD1", "C80", "BM_LOCO1", "BM_LOCO2", "BM_WAGON1", "BM_WAGON2"),
+                 doc="vehicle type (BM_*: the LTD benchmark's)"),
     "count": F(int, 1, 1, 10000, doc="how many in a row"),
 }
 COMMAND_ITEM = {
@@ -43,6 +44,13 @@ COMMAND_ITEM = {
     "reduction_kpa": F(float, 0.0, 0.0, 600.0, doc="service reduction [kPa]"),
     "traction": F(float, 0.0, 0.0, 1.0, doc="traction demand 0..1"),
     "electric_brake": F(float, 0.0, 0.0, 1.0, doc="electric brake demand 0..1"),
+}
+
+CURVE_ITEM = {
+    "start_m": F(float, None, -1e7, 1e7, doc="start of the entry transition along the line"),
+    "radius_m": F(float, None, -1e6, 1e6, doc="arc radius, signed by direction"),
+    "transition_m": F(float, 50.0, 0.001, 1e4),
+    "arc_m": F(float, 300.0, 0.0, 1e5),
 }
 
 SCHEMA: dict[str, Any] = {
@@ -58,6 +66,15 @@ SCHEMA: dict[str, Any] = {
     "track": {
         "grade_permille": F(float, 0.0, -50.0, 50.0, doc="uniform grade, rise positive [per mille]"),
         "curve_radius_m": F(float, 0.0, 0.0, 1e6, doc="uniform curve radius, 0 = tangent track"),
+        "gradient_csv": F(str, "", doc="grade table (location_m, gradient_pct), relative to the scenario file; "
+                                       "replaces grade_permille"),
+        "curves": F(list, [], doc="list of {start_m, radius_m, transition_m, arc_m}"),
+    },
+    "dynamics": {
+        "model": F(str, "study", choices=("study", "benchmark"),
+                   doc="study: TB/T resistance, MT-2 gears, HXD1 traction; benchmark: the LTD benchmark's laws"),
+        "notch_rate_per_s": F(float, 0.125, 0.001, 1000.0,
+                              doc="rate limit of traction / electric brake demand (fraction of full per s)"),
     },
     "brake": {
         "enabled": F(bool, True),
@@ -79,6 +96,10 @@ SCHEMA: dict[str, Any] = {
     "commands": {
         "wait_for_user": F(bool, False, doc="graph runs: hold the start until a user's brake command"),
         "script": F(list, [], doc="list of {t_s, handle, reduction_kpa, traction, electric_brake}"),
+        "controls_csv": F(str, "", doc="notch table (t_s, notch: +traction / -dynamic brake, of 8), relative "
+                                       "to the scenario file; appended to the script"),
+        "repeat_from_s": F(float, -1.0, -1.0, 1e6, doc="the notch table repeats from this row time ..."),
+        "repeat_period_s": F(float, 0.0, 0.0, 1e6, doc="... with this period until the end (0 = no repeat)"),
     },
     "recording": {
         "rate_hz": F(float, 10.0, 0.001, 1e6, doc="default recording rate of state topics"),
@@ -189,6 +210,15 @@ def load_scenario(path: str | Path, overrides: list[str] | tuple[str, ...] = ())
     if times != sorted(times):
         raise ScenarioError(f"{where}: commands.script: times must not decrease")
     sc["commands"]["script"] = script
+    sc["track"]["curves"] = _check_items(where, "track.curves", sc["track"]["curves"], CURVE_ITEM)
+    base = path.parent
+    for key, section in (("track.gradient_csv", "track"), ("commands.controls_csv", "commands")):
+        name = sc[section][key.split(".")[1]]
+        if name:
+            full = (base / name).resolve()
+            if not full.is_file():
+                raise ScenarioError(f"{where}: {key}: no such file {full}")
+            sc[section][key.split(".")[1]] = str(full)
     for topic, hz in sc["recording"]["topic_rates_hz"].items():
         key = f"recording.topic_rates_hz.{topic}"
         if not isinstance(topic, str) or not topic.startswith("/"):

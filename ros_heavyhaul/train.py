@@ -28,8 +28,8 @@ class Consist:
 
     @property
     def wagon_vehicles(self) -> list[int]:
-        """0-based vehicle index of each wagon with a control valve, front to rear."""
-        return [i for i, t in enumerate(self.types) if t.has_control_valve]
+        """0-based vehicle index of each wagon, front to rear (wagon numbers 1..W follow this order)."""
+        return [i for i, t in enumerate(self.types) if t.kind == "wagon"]
 
     @property
     def loco_vehicles(self) -> list[int]:
