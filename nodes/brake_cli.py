@@ -23,7 +23,7 @@ def main(argv=None) -> int:
     p.add_argument("--reduction-kpa", type=float, default=0.0)
     p.add_argument("--traction", type=float, default=0.0)
     p.add_argument("--electric-brake", type=float, default=0.0)
-    p.add_argument("--timeout-s", type=float, default=15.0)
+    p.add_argument("--timeout-s", type=float, default=60.0)
     a = p.parse_args(argv)
     cmd = Command(Handle.parse(a.handle), a.reduction_kpa * 1e3, a.traction, a.electric_brake)
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)

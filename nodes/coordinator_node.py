@@ -107,8 +107,9 @@ class CoordinatorNode(Node):
             pubs_ok = all(p.get_subscription_count() >= self.expected[t] for t, p in
                           (("/lockstep/step", self.step_pub), ("/lockstep/command", self.cmd_pub)))
             if pubs_ok and self.ready >= set(self.names):
-                self.phase = "waiting_for_user" if self.wait_for_user else "discovered"
-                if self.wait_for_user:
+                # a user command may have arrived during discovery already: then start at once
+                if self.wait_for_user and self.user_cmd is None:
+                    self.phase = "waiting_for_user"
                     self.get_logger().info("graph ready; waiting for a driver command (heavyhaul brake ...)")
                 else:
                     self.start_rounds()
