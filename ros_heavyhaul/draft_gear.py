@@ -56,8 +56,16 @@ class Connections:
         self.d_prev_m = np.zeros(n)       # gear deflection at the last step
         self.sign_prev = np.zeros(n)      # side at the last step: +1 draft, -1 buff, 0 in the slack
 
+    SAMPLES = 4097      # the curves are resampled uniformly (0.02 mm for 83 mm) so the kernel looks up in O(1)
+
     def kernel_args(self):
         cv = self.curve
-        return (self.slack_half_m, self.gears, np.ascontiguousarray(cv.deflection_m, dtype=float),
-                np.ascontiguousarray(cv.loading_n, dtype=float), np.ascontiguousarray(cv.unloading_n, dtype=float),
+        travel = cv.travel_m
+        key = (id(cv), travel)
+        if getattr(self, "_table_key", None) != key:
+            d = np.linspace(0.0, travel, self.SAMPLES)
+            self._table = (np.interp(d, cv.deflection_m, cv.loading_n), np.interp(d, cv.deflection_m, cv.unloading_n))
+            self._table_key = key
+        load, unload = self._table
+        return (self.slack_half_m, self.gears, travel, travel / (self.SAMPLES - 1), load, unload,
                 float(cv.lock_stiffness_n_m), self.k_t, self.c, self.g_n, self.d_prev_m, self.sign_prev)

@@ -16,19 +16,21 @@ KIND_HXD1, KIND_BENCHMARK = 0.0, 1.0
 BL_AREA, BL_SPRING, BL_RATIO, BL_EFF, BL_MUK, BL_MUA, BL_MUB = range(7)
 
 
-@njit(cache=True)
-def _interp(x, xs, ys):
-    n = xs.size
-    if x <= xs[0]:
+@njit(cache=True, inline="always")
+def _interp_uniform(x, h, ys):
+    """Linear interpolation in a table sampled every h from 0 (clamped at both ends)."""
+    n = ys.size
+    r = x / h
+    if r <= 0.0:
         return ys[0]
-    if x >= xs[n - 1]:
+    k = int(r)
+    if k >= n - 1:
         return ys[n - 1]
-    k = np.searchsorted(xs, x) - 1
-    w = (x - xs[k]) / (xs[k + 1] - xs[k])
+    w = r - k
     return ys[k] + w * (ys[k + 1] - ys[k])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _grade(pos, g_start, g_pct, cursor, i):
     """Grade [%] at pos: the row whose location is the last <= pos (level before the first). The cursor of
     vehicle i is moved from where it was, so a step costs O(1) on a long table."""
@@ -42,7 +44,7 @@ def _grade(pos, g_start, g_pct, cursor, i):
     return 0.0 if g_start[k] > pos else g_pct[k]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _curvature(pos, curves, cursor, i):
     """|1/R| at pos; curves rows [start, transition, arc, radius], sorted, not overlapping."""
     n = curves.shape[0]
@@ -102,8 +104,9 @@ def loco_force(v, d_trac, d_brake, tl):
     return trac - brake * (1.0 if v >= 0.0 else -1.0)
 
 
-@njit(cache=True)
-def connection_force(e, e_dot, i, slack_half, gears, gd, gl, gu, k_lock, k_t, damp, g_state, d_state, s_state, commit):
+@njit(cache=True, inline="always")
+def connection_force(e, e_dot, i, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp, g_state, d_state, s_state,
+                     commit):
     """Force of connection i, tension positive (transition law in draft_gear.py)."""
     mag = abs(e)
     sign = 1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0)
@@ -115,10 +118,9 @@ def connection_force(e, e_dot, i, slack_half, gears, gd, gl, gu, k_lock, k_t, da
     same = sign == s_state[i]
     g0 = g_state[i] if same else 0.0
     d0 = d_state[i] if same else 0.0
-    travel = gd[gd.size - 1]
     beyond = max(d - travel, 0.0)
-    lo = _interp(d, gd, gu) + k_lock * beyond
-    hi = _interp(d, gd, gl) + k_lock * beyond
+    lo = _interp_uniform(d, gh, gu) + k_lock * beyond
+    hi = _interp_uniform(d, gh, gl) + k_lock * beyond
     g = min(max(g0 + k_t * (d - d0), lo), hi)
     if commit:
         g_state[i], d_state[i], s_state[i] = g, d, sign
@@ -128,7 +130,7 @@ def connection_force(e, e_dot, i, slack_half, gears, gd, gl, gu, k_lock, k_t, da
 
 @njit(cache=True)
 def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb, rc, curve_coef,
-                   g_start, g_pct, curves, g_cursor, c_cursor, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
+                   g_start, g_pct, curves, g_cursor, c_cursor, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
                    g_state, d_state, s_state, loco_idx, d_trac, d_brake, tl, wagon_idx, bc, bl,
                    f_conn, f_brake, f_trac, max_t, max_c, max_t_ns, max_c_ns, energy):
     """n_sub semi-implicit Euler steps. ``energy`` accumulates [traction work, resistance + brake
@@ -143,7 +145,7 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             f_brake[i] = 0.0
         for j in range(loco_idx.size):
             i = loco_idx[j]
-            f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl[j])
+            f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl[j, :])
         for j in range(wagon_idx.size):
             i = wagon_idx[j]
             shoe = max(bc[j] * bl[BL_AREA] - bl[BL_SPRING], 0.0) * bl[BL_RATIO] * bl[BL_EFF]
@@ -158,12 +160,13 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             basic = (ra[i] + rb[i] * vk + rc[i] * vk * vk) * weight[i] / 1000.0
             curve = curve_coef * _curvature(centre, curves, c_cursor, i) * weight[i] / 1000.0
             f_res[i] = (basic + curve) * fade
-            f_grade = weight[i] * math.sin(math.atan(_grade(centre, g_start, g_pct, g_cursor, i) / 100.0))
+            gr = _grade(centre, g_start, g_pct, g_cursor, i) / 100.0
+            f_grade = weight[i] * gr / math.sqrt(1.0 + gr * gr)          # m g sin(atan(G/100))
             acc[i] = f_trac[i] - f_brake[i] - f_res[i] - f_grade
             w_grade += f_grade * v[i]
         for i in range(n - 1):
             e = (x[i] - length[i]) - x[i + 1]
-            f = connection_force(e, v[i] - v[i + 1], i, slack_half, gears, gd, gl, gu, k_lock, k_t, damp,
+            f = connection_force(e, v[i] - v[i + 1], i, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
                                  g_state, d_state, s_state, True)
             f_conn[i] = f
             acc[i] -= f

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -87,11 +88,17 @@ class Script:
         return cls(tuple(entries))
 
     def at(self, t_ns: int, default: Command) -> Command:
-        cmd = default
-        for t_issue, c in self.entries:
-            if t_issue <= t_ns:
-                cmd = c
-        return cmd
+        """The last entry issued at or before t_ns (entries are in time order)."""
+        k = bisect.bisect_right(self._times, t_ns)
+        return self.entries[k - 1][1] if k else default
+
+    @property
+    def _times(self) -> list[int]:
+        times = self.__dict__.get("_t")
+        if times is None:
+            times = [t for t, _ in self.entries]
+            object.__setattr__(self, "_t", times)
+        return times
 
 
 def notch_command(notch: float) -> Command:
