@@ -32,11 +32,6 @@ def header(types: Types, t_ns: int) -> Any:
     return types["Header"](stamp=types["Time"](sec=sec, nanosec=nsec), frame_id="")
 
 
-def stamp_ns(msg: Any) -> int:
-    st = msg.header.stamp
-    return int(st.sec) * 1_000_000_000 + int(st.nanosec)
-
-
 _DTYPES = {"f64": np.float64, "i64": np.int64, "u16": np.uint16, "u8": np.uint8}
 
 

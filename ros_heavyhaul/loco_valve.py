@@ -73,7 +73,9 @@ class LocoBrakeValves:
             if cmd.handle == Handle.RELEASE:
                 er = min(self.set_pa, er + lp.release_rate_pa_s * dt_s)
             elif cmd.handle == Handle.SERVICE:
-                target = self.set_pa - max(cmd.reduction_pa, 0.0)
+                # the DK-2's service zone spans the minimum (50 kPa) to the full service reduction (170 kPa)
+                reduction = min(max(cmd.reduction_pa, lp.min_reduction_pa), lp.full_service_reduction_pa)
+                target = self.set_pa - reduction
                 er = max(target, er - lp.service_rate_pa_s * dt_s) if er > target else er
             elif cmd.handle == Handle.EMERGENCY:
                 er = 0.0

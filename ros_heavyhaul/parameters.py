@@ -35,7 +35,6 @@ class PipeParams:
 
     inner_diameter_m: float = 0.032     # [S]/[A] not given by the study; 1 1/4 in nominal, common freight value
     cell_target_m: float = 2.0          # [A] target cell length; ~6 cells per 12 m wagon. CFL at 1 ms: 0.18
-    roughness_m: float = 1.5e-5         # [H] drawn steel tube (used only to bound friction from below)
     heat_transfer_min_w_m2k: float = 5.0  # [H] natural-convection floor of the wall heat transfer
     branch_diameter_m: float = 0.025    # [S] branch pipes are 25 mm (valve side); tee branch taken alike
     branch_length_m: float = 1.0        # [A] tee to control valve; adds A*L of volume to the tee's cell
@@ -81,7 +80,7 @@ class ControlValveParams:
     aux_reservoir_m3: float = 0.040
     accel_release_reservoir_m3: float = 0.011
     quick_service_chamber_m3: float = 0.0006
-    z3_chamber_m3: float = 65e-6
+    z3_chamber_m3: float = 65e-6             # [S] not modelled yet: the accelerated release acts on BC pressure
     # brake cylinder [S], dead volume [A]
     bc_diameter_m: float = 0.254
     bc_stroke_m: float = 0.155
@@ -204,7 +203,6 @@ class LocoTractionParams:
     traction_power_w: float = 9.6e6
     max_electric_brake_n: float = 461e3
     electric_brake_power_w: float = 9.6e6      # [A] brake follows the power limit at high speed
-    demand_rate_per_s: float = 0.1             # [A] demand changes at most 10 %/s (notch lag)
 
 
 @dataclass(frozen=True)

@@ -31,14 +31,3 @@ class Track:
         """Rows [start, transition, arc, radius] for the compiled dynamics."""
         rows = [(c.start_m, c.transition_m, c.arc_m, c.radius_m) for c in self.curves]
         return np.array(rows, dtype=np.float64).reshape(len(rows), 4)
-
-    def curvature_at(self, position_m: np.ndarray) -> np.ndarray:
-        """|1/R| [1/m], ramping linearly over each transition."""
-        k = np.zeros_like(np.asarray(position_m, dtype=float))
-        for c in self.curves:
-            s = position_m - c.start_m
-            full = 1.0 / abs(c.radius_m)
-            ramp_in = np.clip(s / c.transition_m, 0.0, 1.0)
-            ramp_out = np.clip((c.transition_m * 2 + c.arc_m - s) / c.transition_m, 0.0, 1.0)
-            k = k + full * np.minimum(ramp_in, ramp_out) * ((s > 0) & (s < 2 * c.transition_m + c.arc_m))
-        return k

@@ -1,6 +1,5 @@
 """The LTD benchmark's laws and trains (short runs; full 5000 s runs are in benchmarks/)."""
 
-import numpy as np
 import pytest
 
 from conftest import SCENARIOS

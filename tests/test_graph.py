@@ -80,7 +80,7 @@ def test_graph_is_deterministic_equals_inproc_and_concurrent_runs_are_isolated(t
     assert a.returncode == 0, out_a[1]
     assert b.returncode == 0, out_b[1]
     assert len(domains_seen) == 2
-    inproc = run_cli("run", SMALL, "--inproc", "--bag", tmp_path / "c", "--quiet", check=True)
+    run_cli("run", SMALL, "--inproc", "--bag", tmp_path / "c", "--quiet", check=True)
     ra, rb, rc = (report_bag(tmp_path / n) for n in "abc")
     assert ra["run"]["mode"] == "graph" and rc["run"]["mode"] == "inproc"
     assert ra["run"]["nodes"] == 9

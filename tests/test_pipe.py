@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ros_heavyhaul.parameters import ATMOSPHERE_ABS_PA, GAMMA_AIR, R_AIR_J_KGK
+from ros_heavyhaul.parameters import GAMMA_AIR, R_AIR_J_KGK
 from ros_heavyhaul.pipe import PipeSegment
 
 T0 = 293.15
