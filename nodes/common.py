@@ -23,6 +23,7 @@ from builtin_interfaces.msg import Time
 from heavyhaul_msgs import msg as hmsg
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.clock import Clock as RosClock, ClockType
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
@@ -105,6 +106,10 @@ class LockstepNode(Node):
     # ------------------------------------------------------------------ lockstep
     def on_step(self, msg) -> None:
         if msg.stop:
+            # a reliable writer destroyed too early loses what its slowest reader (the recorder) has not
+            # acknowledged yet: wait for every sample to be acknowledged before leaving
+            for pub in (*self.pubs.values(), self.done_pub):
+                pub.wait_for_all_acked(Duration(seconds=10.0))
             self.finished.set_result(True)
             return
         self.tick = msg

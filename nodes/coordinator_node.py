@@ -10,6 +10,7 @@ from pathlib import Path
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 from heavyhaul_msgs.msg import DriverCommand, Step, StepDone
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
@@ -123,6 +124,8 @@ class CoordinatorNode(Node):
                         f"(t = {self.k * self.dt_ns * 1e-9:.3f} s) within {self.node_timeout_s:g} s")
         elif self.phase == "stopping":
             if self.step_pub.get_subscription_count() == 0 or now - self.phase_wall > 10.0:
+                for pub in (self.step_pub, self.clock_pub, self.cmd_pub):
+                    pub.wait_for_all_acked(Duration(seconds=2.0))
                 self.finished.set_result(True)
 
     def finish(self, status: str) -> None:

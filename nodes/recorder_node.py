@@ -83,7 +83,7 @@ class RecorderNode(Node):
         if self.stop is None or self.finished.done():
             return
         have_all = self.completed_rounds() >= int(self.stop.step)
-        if have_all or time.perf_counter() - self.stop_wall > 5.0:
+        if have_all or time.perf_counter() - self.stop_wall > 20.0:
             self.close(self.stop.status or "completed")
 
     def close(self, status: str) -> None:
