@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import domains
+from .bag_recovery import recover_bag
 from .graph_plan import plan
 from .model import Model
 
@@ -93,6 +94,8 @@ class Graph:
         finally:
             try:
                 self._shutdown()
+                if recover_bag(self.bag, self.model, status):     # the recorder died before closing the bag
+                    status = status if status != "completed" else "failed: the recorder did not close the bag"
             finally:
                 signal.signal(signal.SIGINT, signal.default_int_handler)
                 lease.release()

@@ -156,3 +156,12 @@ def test_ctrl_c_ends_the_run_cleanly(tmp_path):
 
 def test_killed_entry_script_leaves_no_node_behind(tmp_path):
     out, m = _failing_run(tmp_path, lambda proc, run: proc.send_signal(signal.SIGKILL))
+
+
+def test_killed_recorder_leaves_a_recovered_bag(tmp_path):
+    def kill(proc, run):
+        import os
+        os.kill(_pid_of(run, "recorder_node"), signal.SIGKILL)
+    out, m = _failing_run(tmp_path, kill)
+    assert "recorder" in m["error"] and "recovered" in m["error"]
+    assert list((tmp_path / "f").glob("*.mcap.partial"))
