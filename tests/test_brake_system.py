@@ -64,3 +64,36 @@ def test_air_mass_is_conserved_over_a_whole_run():
     assert np.ptp(total) / total[0] < 1e-12
     # the run did move air: exhausts and supplies are far from zero
     assert abs(rows[-1][1].brakes[1].air_mass_out_kg) > 1e-3
+
+
+def _stand_after_charge(command: str, until_s: float, every: int):
+    from conftest import SCENARIOS
+    _, _, rows = run(SCENARIOS / "stand_single_wagon.yaml",
+                     f"commands.script=[{{t_s: 0, handle: release}}, {{t_s: 400, {command}}}]",
+                     f"duration_s={until_s}", every=every)
+    t = np.array([r[0] for r in rows]) * 1e-9
+    b = [r[1].brakes[1] for r in rows]
+    pick = lambda attr: np.array([getattr(x, attr)[0] for x in b])  # noqa: E731
+    return t, pick("brake_pipe_pa"), pick("aux_reservoir_pa"), pick("brake_cylinder_pa")
+
+
+def test_stand_full_service_equalizes_reservoir_and_cylinder():
+    """A 170 kPa reduction: the pipe settles at 430 kPa and the reservoir empties into the cylinder until both
+    hold the same pressure (the equalization pressure), above the pipe, so the valve stays applied."""
+    t, bp, ar, bc = _stand_after_charge("handle: service, reduction_kpa: 170", 440, 100)
+    end = t > 430
+    assert bp[end].mean() == pytest.approx(430e3, abs=3e3)
+    assert np.abs(ar[end] - bc[end]).max() < 3e3
+    assert bc[end].min() > 400e3
+
+
+def test_stand_emergency_vents_the_pipe_and_fills_the_cylinder_in_two_stages():
+    t, bp, ar, bc = _stand_after_charge("handle: emergency", 410, 5)
+    after = t - 400.0
+    assert bp[after >= 1.5].max() < 20e3                   # the pipe is vented within 1.5 s
+    assert bc[np.searchsorted(after, 1.0)] > 100e3          # fast first stage: over 100 kPa within 1 s
+    rate = np.gradient(bc, t)
+    first = rate[(bc > 60e3) & (bc < 120e3) & (after > 0)].mean()
+    second = rate[(bc > 200e3) & (bc < 350e3)].mean()
+    assert second < 0.5 * first                              # then slower, through the second-stage choke
+    assert abs(ar[-1] - bc[-1]) < 5e3 and bc[-1] > 400e3     # until reservoir and cylinder equalize
