@@ -45,6 +45,7 @@ class CoordinatorNode(Node):
         self.user_cmd: Command | None = None
         self.in_force: Command | None = None
         self.last_scripted: Command | None = None
+        self.cmd_published: Command | None = None       # last command put on /lockstep/command
         self.phase = "discovery"
         self.phase_wall = time.perf_counter()
         self.round_wall = 0.0
@@ -91,16 +92,13 @@ class CoordinatorNode(Node):
             self.last_scripted = self.in_force = scripted
         if self.user_cmd is not None:
             self.in_force, self.user_cmd = self.user_cmd, None
-        if self.in_force != self._published_cmd():
+        if self.in_force != self.cmd_published:
             self.cmd_pub.publish(codec.command_msg(TYPES, self.in_force, t_ns))
-            self._cmd_published = self.in_force
+            self.cmd_published = self.in_force
         self.clock_pub.publish(Clock(clock=codec.header(TYPES, t_ns).stamp))
         self.round_wall = time.perf_counter()
         self.step_pub.publish(codec.step_msg(TYPES, self.k, t_ns, self.dt_ns, self.in_force))
         self.progress.update(t_ns)
-
-    def _published_cmd(self):
-        return getattr(self, "_cmd_published", None)
 
     def on_watchdog(self) -> None:
         now = time.perf_counter()
@@ -138,11 +136,11 @@ class CoordinatorNode(Node):
         t_ns = completed * self.dt_ns
         self.step_pub.publish(codec.step_msg(TYPES, completed, t_ns, self.dt_ns, self.in_force or Command(),
                                              stop=True, status=status))
-        rounds = completed
-        stats = {"status": status, "rounds_completed": rounds, "rounds": self.n_rounds, "wall_s": wall,
-                 "ms_per_round": 1e3 * wall / rounds if rounds else None, "lockstep_nodes": len(self.names),
-                 "compute_ms_per_round": {n: 1e3 * v / rounds for n, v in self.compute_s.items()} if rounds else {},
-                 "wait_ms_per_round": {n: 1e3 * v / rounds for n, v in self.wait_s.items()} if rounds else {}}
+        per = (lambda x: 1e3 * x / completed) if completed else (lambda x: None)   # ms per round
+        stats = {"status": status, "rounds_completed": completed, "rounds": self.n_rounds, "wall_s": wall,
+                 "ms_per_round": per(wall), "lockstep_nodes": len(self.names),
+                 "compute_ms_per_round": {n: per(v) for n, v in self.compute_s.items()},
+                 "wait_ms_per_round": {n: per(v) for n, v in self.wait_s.items()}}
         (self.run_dir / "coordinator.json").write_text(json.dumps(stats, indent=1))
         if not status.startswith("completed"):
             self.get_logger().error(status)

@@ -104,7 +104,6 @@ class BrakeSubmodel:
         self.release_ns: int | None = None
         self.bc_at_release_pa = np.zeros(n)
         self.port_mass_out_kg = 0.0
-        self.step_index = -1
 
     # ------------------------------------------------------------------ inputs
     def set_ghosts(self, front: GhostState | None, rear: GhostState | None) -> None:
@@ -144,7 +143,6 @@ class BrakeSubmodel:
         self.port_mass_out_kg += acc[1]
         pipe.front_mass_out_kg += acc[2]
         pipe.rear_mass_out_kg += acc[3]
-        self.step_index = step
         return self.output(step, acc[2], acc[3])
 
     # ------------------------------------------------------------------ outputs

@@ -26,16 +26,25 @@ def _default_bag(name: str, out: str | None) -> Path:
     return path
 
 
-def cmd_run(args) -> int:
+def _load(args, command: str):
+    """The checked scenario and its model, or None after printing the error that names key and file."""
     from .model import build_model
-    from .report import format_tables, report_bag
 
     try:
         sc = load_scenario(args.scenario, args.set or [])
-        model = build_model(sc)
+        return sc, build_model(sc)
     except (ScenarioError, ValueError) as exc:
-        print(f"heavyhaul run: {exc}", file=sys.stderr)
+        print(f"heavyhaul {command}: {exc}", file=sys.stderr)
+        return None
+
+
+def cmd_run(args) -> int:
+    from .report import format_tables, report_bag
+
+    loaded = _load(args, "run")
+    if loaded is None:
         return EXIT_USAGE
+    sc, model = loaded
     bag = Path(args.bag) if args.bag else _default_bag(sc["name"], args.out)
     if bag.exists():
         print(f"heavyhaul run: {bag} exists already; not overwriting", file=sys.stderr)
@@ -94,13 +103,10 @@ def cmd_check(args) -> int:
     if not args.scenario:
         print("heavyhaul check: give a SCENARIO (or --schema)", file=sys.stderr)
         return EXIT_USAGE
-    try:
-        from .model import build_model
-        sc = load_scenario(args.scenario, args.set or [])
-        model = build_model(sc)
-    except (ScenarioError, ValueError) as exc:
-        print(f"heavyhaul check: {exc}", file=sys.stderr)
+    loaded = _load(args, "check")
+    if loaded is None:
         return EXIT_USAGE
+    sc, model = loaded
     print(f"{args.scenario}: ok ({sc['name']}: {model.consist.n_vehicles} vehicles, "
           f"{len(model.consist.wagon_vehicles)} wagons, {model.n_submodels} brake sub-models, "
           f"{model.timing.n_rounds} rounds of {model.timing.dt_ns / 1e6:g} ms)")

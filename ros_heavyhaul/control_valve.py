@@ -62,9 +62,6 @@ class ControlValves:
     def pressure_abs_pa(self, chamber: int) -> np.ndarray:
         return (GAMMA_AIR - 1.0) * self.ce[chamber] / self.cv[chamber]
 
-    def temperature_k(self, chamber: int) -> np.ndarray:
-        return self.ce[chamber] / (self.cm[chamber] * CV_AIR_J_KGK)
-
     def air_mass_kg(self) -> float:
         return float(self.cm.sum())
 

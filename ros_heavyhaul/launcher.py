@@ -50,7 +50,8 @@ def graph_env(domain_id: int, network: str, log_dir: Path) -> dict:
     env.update(ROS_DOMAIN_ID=str(domain_id), RMW_IMPLEMENTATION="rmw_fastrtps_cpp", PYTHONUNBUFFERED="1",
                ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET" if network == "subnet" else "LOCALHOST",
                ROS_LOG_DIR=str(log_dir))
-    env.pop("ROS_STATIC_PEERS", None) if network != "subnet" else None
+    if network != "subnet":
+        env.pop("ROS_STATIC_PEERS", None)      # localhost runs take no peers from the caller's environment
     return env
 
 

@@ -69,11 +69,10 @@ class PipeSegment:
 
     def primitives(self):
         """(rho, u, p, T) of every cell."""
-        rho = self.mass_kg / self.volume_m3
-        u = self.momentum / rho
-        internal = self.energy_j - 0.5 * rho * u * u * self.pipe_volume_m3
-        t = internal / (self.mass_kg * CV_AIR_J_KGK)
-        return rho, u, rho * R_AIR_J_KGK * t, t
+        rho, u, p, t = (np.empty(self.n) for _ in range(4))
+        kern_pipe.primitives(self.mass_kg, self.momentum, self.energy_j, self.volume_m3, self.pipe_volume_m3,
+                             rho, u, p, t)
+        return rho, u, p, t
 
     @property
     def pressure_abs_pa(self) -> np.ndarray:
