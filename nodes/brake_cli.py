@@ -1,6 +1,7 @@
 """``heavyhaul brake``'s publisher: one DriverCommand into a running graph (started by the CLI with the
-run's ROS domain). It waits until the coordinator's subscription has matched, publishes, and waits for
-the delivery to be acknowledged."""
+run's ROS domain). It waits until the coordinator's own subscription is in the graph and every
+subscription on the topic has matched this publisher (the recorder subscribes too: a count of one is not
+enough), publishes, and waits for the delivery to be acknowledged."""
 
 from __future__ import annotations
 
@@ -15,6 +16,13 @@ from rclpy.signals import SignalHandlerOptions
 from nodes.common import COMMAND_QOS, TYPES
 from ros_heavyhaul import codec
 from ros_heavyhaul.commands import Command, Handle
+from ros_heavyhaul.graph_plan import COORDINATOR
+
+
+def _coordinator_matched(node, pub) -> bool:
+    subs = node.get_subscriptions_info_by_topic("/driver_command")
+    return (any(s.node_name == COORDINATOR for s in subs)
+            and pub.get_subscription_count() >= len(subs))
 
 
 def main(argv=None) -> int:
@@ -31,7 +39,7 @@ def main(argv=None) -> int:
     try:
         pub = node.create_publisher(DriverCommand, "/driver_command", COMMAND_QOS)
         deadline = time.monotonic() + a.timeout_s
-        while pub.get_subscription_count() < 1:
+        while not _coordinator_matched(node, pub):
             if time.monotonic() > deadline:
                 print("heavyhaul brake: the run's coordinator did not match within "
                       f"{a.timeout_s:g} s", file=sys.stderr)
