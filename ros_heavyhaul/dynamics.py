@@ -123,12 +123,7 @@ class TrainDynamics:
         self.f_brake = np.zeros(self.n)
         self.f_trac = np.zeros(self.n)
         self.energy_j = np.zeros(4)      # traction work, resistance+brake dissipation, into gears, against grade
-        curves = track.curve_table()
-        curves = curves[np.argsort(curves[:, 0])] if curves.size else curves
-        # per-vehicle cursors into the grade and curve tables (trains move little per step)
-        self._track_args = (np.ascontiguousarray(track.grade_start_m, dtype=float),
-                            np.ascontiguousarray(track.grade_percent, dtype=float), np.ascontiguousarray(curves),
-                            np.zeros(self.n, dtype=np.int64), np.zeros(self.n, dtype=np.int64))
+        self._track_args = track.sampled()       # uniform grid: O(1) per vehicle and step, no search
 
     def deflection_m(self) -> np.ndarray:
         return (self.x[:-1] - self.length[:-1]) - self.x[1:]

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
@@ -17,50 +15,18 @@ BL_AREA, BL_SPRING, BL_RATIO, BL_EFF, BL_MUK, BL_MUA, BL_MUB = range(7)
 
 
 @njit(cache=True, inline="always")
-def _interp_uniform(x, h, ys):
-    """Linear interpolation in a table sampled every h from 0 (clamped at both ends)."""
-    n = ys.size
-    r = x / h
+def _track_at(pos, x0, inv_h, tab):
+    """(sin of the grade angle, |1/R|) at pos from the uniformly sampled profile (``Track.sampled``),
+    clamped at both ends where the profile is constant."""
+    n = tab.shape[0]
+    r = (pos - x0) * inv_h
     if r <= 0.0:
-        return ys[0]
+        return tab[0, 0], tab[0, 1]
     k = int(r)
     if k >= n - 1:
-        return ys[n - 1]
+        return tab[n - 1, 0], tab[n - 1, 1]
     w = r - k
-    return ys[k] + w * (ys[k + 1] - ys[k])
-
-
-@njit(cache=True, inline="always")
-def _grade(pos, g_start, g_pct, cursor, i):
-    """Grade [%] at pos: the row whose location is the last <= pos (level before the first). The cursor of
-    vehicle i is moved from where it was, so a step costs O(1) on a long table."""
-    k = cursor[i]
-    n = g_start.size
-    while k + 1 < n and g_start[k + 1] <= pos:
-        k += 1
-    while k > 0 and g_start[k] > pos:
-        k -= 1
-    cursor[i] = k
-    return 0.0 if g_start[k] > pos else g_pct[k]
-
-
-@njit(cache=True, inline="always")
-def _curvature(pos, curves, cursor, i):
-    """|1/R| at pos; curves rows [start, transition, arc, radius], sorted, not overlapping."""
-    n = curves.shape[0]
-    if n == 0:
-        return 0.0
-    c = cursor[i]
-    while c + 1 < n and curves[c, 0] + 2.0 * curves[c, 1] + curves[c, 2] <= pos:
-        c += 1
-    while c > 0 and curves[c, 0] > pos:
-        c -= 1
-    cursor[i] = c
-    s = pos - curves[c, 0]
-    tr, arc = curves[c, 1], curves[c, 2]
-    if 0.0 < s < 2.0 * tr + arc:
-        return min(s / tr, (2.0 * tr + arc - s) / tr, 1.0) / abs(curves[c, 3])
-    return 0.0
+    return tab[k, 0] + w * (tab[k + 1, 0] - tab[k, 0]), tab[k, 1] + w * (tab[k + 1, 1] - tab[k, 1])
 
 
 @njit(cache=True)
@@ -105,32 +71,40 @@ def loco_force(v, d_trac, d_brake, tl):
 
 
 @njit(cache=True, inline="always")
-def connection_force(e, e_dot, i, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp, g_state, d_state, s_state,
-                     commit):
-    """Force of connection i, tension positive (transition law in draft_gear.py)."""
+def connection_force(e, e_dot, i, slack_half, inv_gears, travel, inv_gh, gl, gu, k_lock, k_t, damp, g_state, d_state,
+                     s_state):
+    """Force of connection i, tension positive (transition law in draft_gear.py); updates its state."""
     mag = abs(e)
     sign = 1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0)
-    d = max(mag - slack_half[i], 0.0) / gears
+    d = (mag - slack_half[i]) * inv_gears
     if d <= 0.0:
-        if commit:
-            g_state[i], d_state[i], s_state[i] = 0.0, 0.0, 0.0
+        g_state[i], d_state[i], s_state[i] = 0.0, 0.0, 0.0
         return 0.0
     same = sign == s_state[i]
     g0 = g_state[i] if same else 0.0
     d0 = d_state[i] if same else 0.0
     beyond = max(d - travel, 0.0)
-    lo = _interp_uniform(d, gh, gu) + k_lock * beyond
-    hi = _interp_uniform(d, gh, gl) + k_lock * beyond
+    # loading (gl) and unloading (gu) curves share one uniform grid: one index for both
+    n = gl.size
+    r = d * inv_gh
+    k = int(r)
+    if k >= n - 1:
+        lo, hi = gu[n - 1], gl[n - 1]
+    else:
+        w = r - k
+        lo = gu[k] + w * (gu[k + 1] - gu[k])
+        hi = gl[k] + w * (gl[k + 1] - gl[k])
+    lo += k_lock * beyond
+    hi += k_lock * beyond
     g = min(max(g0 + k_t * (d - d0), lo), hi)
-    if commit:
-        g_state[i], d_state[i], s_state[i] = g, d, sign
+    g_state[i], d_state[i], s_state[i] = g, d, sign
     c = damp if beyond > 0.0 else 0.1 * damp
     return sign * g + c * e_dot
 
 
 @njit(cache=True)
 def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb, rc, curve_coef,
-                   g_start, g_pct, curves, g_cursor, c_cursor, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
+                   track_x0, track_h, track_tab, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
                    g_state, d_state, s_state, loco_idx, d_trac, d_brake, tl, wagon_idx, bc, bl,
                    f_conn, f_brake, f_trac, max_t, max_c, max_t_ns, max_c_ns, energy):
     """n_sub semi-implicit Euler steps. ``energy`` accumulates [traction work, resistance + brake
@@ -138,6 +112,8 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
     n = x.size
     acc = np.empty(n)
     f_res = np.empty(n)
+    inv_m = 1.0 / m
+    inv_track_h, inv_gears, inv_gh = 1.0 / track_h, 1.0 / gears, 1.0 / gh
     for sub in range(n_sub):
         for i in range(n):
             acc[i] = 0.0
@@ -158,16 +134,16 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             vk = abs(v[i]) * 3.6
             fade = min(max(v[i] / V_EPS_M_S, -1.0), 1.0)
             basic = (ra[i] + rb[i] * vk + rc[i] * vk * vk) * weight[i] / 1000.0
-            curve = curve_coef * _curvature(centre, curves, c_cursor, i) * weight[i] / 1000.0
+            sin_grade, curvature = _track_at(centre, track_x0, inv_track_h, track_tab)
+            curve = curve_coef * curvature * weight[i] / 1000.0
             f_res[i] = (basic + curve) * fade
-            gr = _grade(centre, g_start, g_pct, g_cursor, i) / 100.0
-            f_grade = weight[i] * gr / math.sqrt(1.0 + gr * gr)          # m g sin(atan(G/100))
+            f_grade = weight[i] * sin_grade                               # m g sin(atan(G/100))
             acc[i] = f_trac[i] - f_brake[i] - f_res[i] - f_grade
             w_grade += f_grade * v[i]
         for i in range(n - 1):
             e = (x[i] - length[i]) - x[i + 1]
-            f = connection_force(e, v[i] - v[i + 1], i, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
-                                 g_state, d_state, s_state, True)
+            f = connection_force(e, v[i] - v[i + 1], i, slack_half, inv_gears, travel, inv_gh, gl, gu, k_lock, k_t,
+                                 damp, g_state, d_state, s_state)
             f_conn[i] = f
             acc[i] -= f
             acc[i + 1] += f
@@ -184,5 +160,5 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             energy[1] += (f_res[i] + f_brake[i]) * v[i] * dt
         energy[3] += w_grade * dt
         for i in range(n):
-            v[i] += acc[i] / m[i] * dt
+            v[i] += acc[i] * inv_m[i] * dt
             x[i] += v[i] * dt

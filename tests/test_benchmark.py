@@ -74,3 +74,23 @@ def test_short_run_of_train_4():
     assert tr.speed_m_s[0] > 1.0 and tr.position_m[0] > 3000.0
     total_te = 3 * LOCO2.max_traction_n
     assert tr.max_tension_n.max() < total_te
+
+
+def test_full_run_of_train_1_against_the_published_findings(tmp_path):
+    """The whole 5000 s of benchmark train 1 (about 15 s here), checked against what the benchmark
+    publishes about it: its controls keep the lead within 110 % of the 80 km/h speed board, and the
+    simulators agreed that the largest in-train forces fall from the front of the train to the tail
+    (Wu et al., "International benchmarking of longitudinal train dynamics simulators: results",
+    Vehicle System Dynamics 56(6), 2018)."""
+    from ros_heavyhaul.inproc import run_inproc
+    from ros_heavyhaul.report import report_bag
+    model = build_model(load_scenario(SCENARIOS / "ltd_benchmark_train1.yaml"))
+    run_inproc(model, tmp_path / "t1", quiet=True)
+    rep = report_bag(tmp_path / "t1")
+    assert 60.0 < rep["lead"]["max_speed_kmh"] <= 1.1 * 80.0
+    assert 40.0 < rep["lead"]["avg_speed_kmh"] < rep["lead"]["max_speed_kmh"]
+    mt = rep["couplers"]["max_tension_kn"]
+    n = len(mt) // 5
+    fifths = [sum(mt[i * n:(i + 1) * n]) / n for i in range(5)]
+    assert all(a > b for a, b in zip(fifths, fifths[1:])), fifths
+    assert rep["couplers"]["largest_tension"]["coupler"] <= 10          # at the front

@@ -127,3 +127,21 @@ def test_energy_balance():
     # explicit accounting with the step's start speeds: O(dt) error, well under 0.5 % of the traction work
     assert abs(balance) < 5e-3 * w_trac
     assert w_gear > 0.0
+
+
+def test_sampled_track_matches_the_profile():
+    """The compiled dynamics reads the profile from a uniform grid: on curves (piecewise linear) it is
+    exact everywhere, a grade step is spread over one grid spacing only, and outside the grid the values
+    are those of the profile (level before, last grade beyond, straight)."""
+    from ros_heavyhaul.kern_dynamics import _track_at
+    from ros_heavyhaul.track import Curve
+    track = Track(np.array([0.0, 1000.0, 2500.0]), np.array([0.5, -1.2, 0.3]),
+                  (Curve(400.0, 600.0, 50.0, 300.0), Curve(1800.0, -300.0, 40.0, 120.0)))
+    x0, h, tab = track.sampled()
+    probe = np.linspace(-500.0, 4000.0, 20011)
+    got = np.array([_track_at(p, x0, 1.0 / h, tab) for p in probe])
+    g = track.grade_at(probe) / 100.0
+    near_step = np.min(np.abs(probe[:, None] - track.grade_start_m[None, :]), axis=1) < h
+    assert np.max(np.abs(got[~near_step, 0] - g[~near_step] / np.sqrt(1 + g[~near_step] ** 2))) < 1e-15
+    assert np.max(np.abs(got[:, 1] - track.curvature_at(probe))) < 1e-12
+    assert got[0, 0] == 0.0 and got[-1, 0] == pytest.approx(0.003 / math.sqrt(1 + 0.003 ** 2), rel=1e-12)
