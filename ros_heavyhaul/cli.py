@@ -1,4 +1,4 @@
-"""``heavyhaul``: run, report, brake, check. Each command function returns an exit code."""
+"""``heavyhaul``: run, report, brake, check, study. Each command function returns an exit code."""
 
 from __future__ import annotations
 
@@ -139,6 +139,40 @@ def cmd_brake(args) -> int:
     return subprocess.call(cmd, env=env)
 
 
+def cmd_study(args) -> int:
+    from .study import FAMILIES, run_family, summarize
+
+    names = args.cases.split(",") if args.cases else list(FAMILIES[args.family])
+    unknown = [n for n in names if n not in FAMILIES[args.family]]
+    if unknown:
+        print(f"heavyhaul study: {', '.join(unknown)} not in family {args.family} "
+              f"({', '.join(FAMILIES[args.family])})", file=sys.stderr)
+        return EXIT_USAGE
+    for n in names:                     # every case checked (with the overrides) before anything starts
+        args.scenario = str(Path(__file__).resolve().parents[1] / "scenarios" / f"{n}.yaml")
+        if _load(args, "study") is None:
+            return EXIT_USAGE
+    out = Path(args.out) if args.out else _default_bag(f"study_{args.family}", None)
+    if out.exists() and any(out.iterdir()):
+        print(f"heavyhaul study: {out} is not empty; not overwriting", file=sys.stderr)
+        return EXIT_USAGE
+    results = run_family(args.family, out, inproc=args.inproc, jobs=args.jobs, sets=args.set, cases=names)
+    failed = [r for r in results if r.returncode != 0]
+    for r in failed:
+        print(f"heavyhaul study: {r.name} failed (exit {r.returncode}); its log: {out / (r.name + '.log')}\n"
+              f"{r.stderr_tail}", file=sys.stderr)
+    done = [r.name for r in results if (r.bag / "metadata.yaml").exists()]
+    if not done:
+        return EXIT_FAILED
+    table, plots = summarize(args.family, out, done, plots=not args.no_plots)
+    print()
+    print(table)
+    for p in plots:
+        print(f"plot: {p}")
+    print(f"\ntable: {out / 'comparison.md'} (and comparison.json); bags and reports in {out}")
+    return EXIT_FAILED if failed else EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="heavyhaul", description="heavy-haul train brake + dynamics simulator")
     sub = p.add_subparsers(dest="command", required=True)
@@ -169,6 +203,15 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--domain", type=int, help="the run's ROS domain (when several runs are live)")
     b.add_argument("--list", action="store_true", help="list live runs")
     b.set_defaults(func=cmd_brake)
+    st = sub.add_parser("study", help="run a family of the study's cases and compare them")
+    st.add_argument("family", choices=("reduction", "eot_delay", "tail_charger"))
+    st.add_argument("--inproc", action="store_true", help="each case in one process instead of the node graph")
+    st.add_argument("--jobs", type=int, help="cases at a time (default: cores in one process, 1 graph per 4 cores)")
+    st.add_argument("--out", help="directory for the family's bags, reports, table and plots")
+    st.add_argument("--cases", help="comma-separated subset of the family (the first is the baseline)")
+    st.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a value in every case")
+    st.add_argument("--no-plots", action="store_true")
+    st.set_defaults(func=cmd_study)
     return p
 
 

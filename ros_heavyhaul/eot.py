@@ -1,8 +1,10 @@
 """Controllable end-of-train device and tail charging device.
 
 The EOT repeats the lead's brake command after its action delay: in SERVICE it exhausts the tail of the
-pipe down to the commanded pipe pressure (set pressure less the reduction), in EMERGENCY it opens fully,
-otherwise it is closed. The tail charger (if fitted) feeds the tail in RELEASE towards the set pressure,
+pipe towards the commanded pipe pressure (set pressure less the reduction) along a target that falls at
+the service rate, as the DK-2's equalizing reservoir does (a step target would empty the tail through the
+full exhaust at an emergency rate and trip the emergency valves of the rear wagons); in EMERGENCY it opens
+fully; otherwise it is closed and its target returns to the set pressure. The tail charger (if fitted) feeds the tail in RELEASE towards the set pressure,
 charging only. Both are represented by effective areas that the last brake sub-model integrates.
 """
 
@@ -43,8 +45,11 @@ class EotOutput:
 
 class EotDevice:
     def __init__(self, vehicle: int, delay_ns: int, charger_fitted: bool, ep: EotParams, op: OrificeParams, *,
-                 set_pressure_pa: float, charger_delay_ns: int):
+                 set_pressure_pa: float, charger_delay_ns: int, service_rate_pa_s: float):
         self.vehicle = vehicle
+        self.service_rate_pa_s = service_rate_pa_s
+        self.target_pa = set_pressure_pa          # gauge: the falling service target
+        self.last_t_ns: int | None = None
         self.ep = ep
         self.cd = op.discharge_coefficient
         self.set_pa = set_pressure_pa
@@ -56,11 +61,17 @@ class EotDevice:
         self.line.push(t_ns, command)
         self.charger_line.push(t_ns, command)
         cmd = self.line.at(t_ns)
+        dt_s = 0.0 if self.last_t_ns is None else (t_ns - self.last_t_ns) * 1e-9
+        self.last_t_ns = t_ns
         exhaust_area, target = 0.0, 0.0
         if cmd.handle == Handle.SERVICE:
-            exhaust_area, target = self.cd * area_of(self.ep.exhaust_d_m), self.set_pa - cmd.reduction_pa
+            final = self.set_pa - cmd.reduction_pa
+            self.target_pa = max(final, self.target_pa - self.service_rate_pa_s * dt_s)
+            exhaust_area, target = self.cd * area_of(self.ep.exhaust_d_m), self.target_pa
         elif cmd.handle == Handle.EMERGENCY:
             exhaust_area, target = self.cd * area_of(self.ep.exhaust_d_m), -1e9
+        if cmd.handle != Handle.SERVICE:
+            self.target_pa = self.set_pa
         charger_area = 0.0
         if self.charger_fitted and self.charger_line.at(t_ns).handle == Handle.RELEASE:
             charger_area = self.cd * area_of(self.ep.charger_d_m)

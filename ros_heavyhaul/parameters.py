@@ -147,6 +147,8 @@ class LocoValveParams:
 @dataclass(frozen=True)
 class EotParams:
     exhaust_d_m: float = 0.010               # [A] EOT exhaust valve, comparable with the relay exhaust
+    service_rate_pa_s: float = 170e3 / 7.0   # [A] the EOT's service target falls at the DK-2's service rate (a
+                                             #     controllable EOT makes a service, not an emergency, reduction)
     charger_d_m: float = 0.008               # [A] tail charger feed
     charger_supply_gauge_pa: float = 900e3   # [S] modelled in the study as a locomotive's charging function
 

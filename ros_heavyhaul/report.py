@@ -41,7 +41,9 @@ def brake_section(data: RunData) -> dict:
     out = {"threshold_kpa": meta["threshold_kpa"], "application_command_s": _num(app * 1e-9) if app is not None else None,
            "release_command_s": _num(rel * 1e-9) if rel is not None else None,
            "wagon_brake_start_s": [], "wagon_release_start_s": [], "wagon_bc_final_kpa": [],
-           "wagon_bc_max_kpa": [], "wagon_bp_final_kpa": []}
+           "wagon_bc_max_kpa": [], "wagon_bp_final_kpa": [],
+           "latest_brake_start": {"wagon": None, "t_s": None}, "latest_release_start": {"wagon": None, "t_s": None},
+           "mean_bc_final_kpa": None}
     if not data.brake_last:
         return out
     cat = lambda attr: np.concatenate([np.asarray(getattr(m, attr)) for m in data.brake_last])  # noqa: E731
@@ -50,6 +52,14 @@ def brake_section(data: RunData) -> dict:
     out["wagon_bc_final_kpa"] = [_num(v / 1e3) for v in cat("brake_cylinder_pa")]
     out["wagon_bc_max_kpa"] = [_num(v / 1e3) for v in cat("brake_cylinder_max_pa")]
     out["wagon_bp_final_kpa"] = [_num(v / 1e3) for v in cat("brake_pipe_pa")]
+    for key, times in (("latest_brake_start", out["wagon_brake_start_s"]),
+                       ("latest_release_start", out["wagon_release_start_s"])):
+        started = [(t, w) for w, t in enumerate(times, start=1) if t is not None]
+        if started:
+            t, w = max(started)
+            out[key] = {"wagon": w, "t_s": t}
+    bcs = [v for v in out["wagon_bc_final_kpa"] if v is not None]
+    out["mean_bc_final_kpa"] = _num(np.mean(bcs)) if bcs else None
     return out
 
 
@@ -136,13 +146,11 @@ def format_tables(rep: dict) -> str:
             lines.append(f"  {w:5d}   {_fmt(b['wagon_bp_final_kpa'][i]):>12}   {_fmt(b['wagon_bc_final_kpa'][i]):>12}"
                          f"   {_fmt(b['wagon_bc_max_kpa'][i]):>10}   {_fmt(b['wagon_brake_start_s'][i], '.3f'):>13}"
                          f"   {_fmt(b['wagon_release_start_s'][i], '.3f'):>15}")
-        bcs = [v for v in b["wagon_bc_final_kpa"] if v is not None]
-        lines.append(f"  mean BC final over the train: {np.mean(bcs):.1f} kPa")
-        for key, label in (("wagon_brake_start_s", "brake"), ("wagon_release_start_s", "release")):
-            vals = [(v, i + 1) for i, v in enumerate(b[key]) if v is not None]
-            if vals:
-                v, w = max(vals)
-                lines.append(f"  latest wagon to start {label}: wagon {w} at {v:.3f} s after the command")
+        lines.append(f"  mean BC final over the train: {_fmt(b['mean_bc_final_kpa'])} kPa")
+        for key, label in (("latest_brake_start", "brake"), ("latest_release_start", "release")):
+            if b[key]["wagon"] is not None:
+                lines.append(f"  latest wagon to start {label}: wagon {b[key]['wagon']} at {b[key]['t_s']:.3f} s "
+                             "after the command")
     if c["max_tension_kn"]:
         lines.append("")
         lines.append("couplers (coupler n = connection at the rear of vehicle n; magnitudes)")

@@ -97,3 +97,29 @@ def test_stand_emergency_vents_the_pipe_and_fills_the_cylinder_in_two_stages():
     second = rate[(bc > 200e3) & (bc < 350e3)].mean()
     assert second < 0.5 * first                              # then slower, through the second-stage choke
     assert abs(ar[-1] - bc[-1]) < 5e3 and bc[-1] > 400e3     # until reservoir and cylinder equalize
+
+
+def test_eot_service_target_falls_at_the_service_rate():
+    from ros_heavyhaul.commands import Handle
+    from ros_heavyhaul.eot import EotDevice
+    from ros_heavyhaul.parameters import BrakeSystemParams
+    bp = BrakeSystemParams()
+    dev = EotDevice(30, 0, False, bp.eot, bp.orifice, set_pressure_pa=600e3, charger_delay_ns=0,
+                    service_rate_pa_s=bp.eot.service_rate_pa_s)
+    cmd = Command(Handle.SERVICE, 100e3)
+    targets = [dev.step(k * 10_000_000, cmd).exhaust_target_pa for k in range(600)]
+    assert targets[100] == pytest.approx(600e3 - bp.eot.service_rate_pa_s * 1.0, rel=1e-9)
+    assert targets[-1] == pytest.approx(500e3)                      # and holds at the commanded pressure
+    assert dev.step(6_010_000_000, Command(Handle.LAP)).exhaust_area_m2 == 0.0
+
+
+def test_deep_service_reduction_does_not_trip_emergency():
+    """Service stability: a 100 kPa reduction from both ends (EOT after 0.5 s) stays a service application."""
+    from conftest import SCENARIOS
+    _, _, rows = run(SCENARIOS / "test_small.yaml", "duration_s=25", "brake.eot_delay_s=0.5",
+                     "commands.script=[{t_s: 0.5, handle: service, reduction_kpa: 100.0}]", every=100)
+    last = rows[-1][1]
+    bp = np.concatenate([b.brake_pipe_pa for b in last.brakes.values()])
+    bc = np.concatenate([b.brake_cylinder_pa for b in last.brakes.values()])
+    assert np.all(np.abs(bp - 500e3) < 5e3)                # the pipe settles at 600 - 100 kPa, not at zero
+    assert np.all((bc > 150e3) & (bc < 350e3))             # a service application, below emergency equalization

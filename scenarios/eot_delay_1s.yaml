@@ -1,0 +1,33 @@
+# EOT delay study (shared/docs/system.md §5.5): a 50 kPa reduction, the EOT exhaust acting 1 s after the lead.
+# Family: heavyhaul study eot_delay (baseline eot_delay_1s).
+# Defaults the study leaves open [A]: level tangent track, 60 km/h, a steady charged train, no electric brake,
+# remote lag 2 s as in the validation case.
+name: eot_delay_1s
+description: 50 kPa reduction, EOT acting 1 s after the lead (study §5.5)
+duration_s: 100.0
+train:
+  formation:
+    - {vehicle: HXD1}
+    - {vehicle: C80, count: 108}
+    - {vehicle: HXD1}
+    - {vehicle: C80, count: 108}
+  eot: true
+  initial_speed_kmh: 60.0
+track:
+  grade_permille: 0.0
+brake:
+  submodels: 8
+  set_pressure_kpa: 600.0
+  remote_lag_s: 2.0
+  eot_delay_s: 1.0
+  tail_charger: false
+  threshold_kpa: 10.0
+schedule:
+  exchange_step_ms: 10.0
+  brake_substep_ms: 1.0
+  dynamics_substep_ms: 1.0
+commands:
+  script:
+    - {t_s: 1.0, handle: service, reduction_kpa: 50.0}
+recording:
+  rate_hz: 10.0

@@ -1,0 +1,36 @@
+# Tail charging device study (shared/docs/system.md §5.6): a release after a service application,
+# with the tail charging device. Family: heavyhaul study tail_charger (baseline tail_charger_off).
+# Defaults the study leaves open [A]: level tangent track, 60 km/h, a steady charged train; a 50 kPa reduction
+# at 1 s, release at 40 s once the cylinders have settled; no electric brake; remote lag 2 s, EOT 4 s;
+# the charger (when fitted) is radio-commanded like the EOT and starts feeding 4 s after the lead's release.
+name: tail_charger_on
+description: release after a 50 kPa application, tail charger on (study §5.6)
+duration_s: 100.0
+train:
+  formation:
+    - {vehicle: HXD1}
+    - {vehicle: C80, count: 108}
+    - {vehicle: HXD1}
+    - {vehicle: C80, count: 108}
+  eot: true
+  initial_speed_kmh: 60.0
+track:
+  grade_permille: 0.0
+brake:
+  submodels: 8
+  set_pressure_kpa: 600.0
+  remote_lag_s: 2.0
+  eot_delay_s: 4.0
+  tail_charger: true
+  charger_delay_s: 4.0
+  threshold_kpa: 10.0
+schedule:
+  exchange_step_ms: 10.0
+  brake_substep_ms: 1.0
+  dynamics_substep_ms: 1.0
+commands:
+  script:
+    - {t_s: 1.0, handle: service, reduction_kpa: 50.0}
+    - {t_s: 40.0, handle: release}
+recording:
+  rate_hz: 10.0
