@@ -99,7 +99,7 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, 
     for i in range(n):
         r_, uu = rho[i + 1], u[i + 1]
         re = max(r_ * abs(uu) * diam / MU_AIR_PA_S, 1.0)
-        fd = max(64.0 / re, 0.316 * re ** -0.25)
+        fd = max(64.0 / re, 0.316 / math.sqrt(math.sqrt(re)))      # laminar / Blasius
         h = max(hmin, fd / 8.0 * r_ * abs(uu) * CP)
         de[i] += h * math.pi * diam * dx[i] * (wall_k - t[i])
         fr[i] = fd * abs(uu) / (2.0 * diam)
