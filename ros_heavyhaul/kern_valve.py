@@ -16,6 +16,7 @@ from .kern_gas import CP, CV, G, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, ControlValveParams, OrificeParams, area_of
 
 AR, ARR, QS, EC, BC = 0, 1, 2, 3, 4
+BC_VOLUME_STEP = 1.05     # [A] largest brake-cylinder volume ratio per integration step (piston inertia)
 
 _FIELDS = (
     "piston_area", "f_piston", "f_slide", "c_visc", "c_quad", "stab_pre", "stab_k", "stab_travel", "dec_pre",
@@ -202,9 +203,14 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, q_pipe, h_pipe):
         force = max(bc_g, 0.0) * v[I_BC_AREA] - v[I_BC_PRE]
         lo = (force - v[I_BC_FRIC]) / v[I_BC_K]
         hi = (force + v[I_BC_FRIC]) / v[I_BC_K]
-        stroke[i] = min(max(min(max(stroke[i], lo), hi), 0.0), v[I_BC_STROKE])
-        new_v = v[I_BC_V0] + v[I_BC_AREA] * stroke[i]
-        ce[BC, i] -= pc[BC] * (new_v - cv[BC, i])
+        target = min(max(min(max(stroke[i], lo), hi), 0.0), v[I_BC_STROKE])
+        # the piston follows at most a 5 % volume change per step (it has mass: a full stroke from the
+        # release stop then takes some tens of ms), and the air expands or is compressed isentropically,
+        # which keeps its energy positive however large the step
+        new_v = v[I_BC_V0] + v[I_BC_AREA] * target
+        new_v = min(max(new_v, cv[BC, i] / BC_VOLUME_STEP), cv[BC, i] * BC_VOLUME_STEP)
+        stroke[i] = (new_v - v[I_BC_V0]) / v[I_BC_AREA]
+        ce[BC, i] *= (cv[BC, i] / new_v) ** (G - 1.0)
         cv[BC, i] = new_v
         relax = dt / (v[I_TAU] + dt)
         for c in range(5):

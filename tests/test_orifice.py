@@ -47,3 +47,22 @@ def test_linear_region_is_continuous_and_linear():
     assert just_above == pytest.approx(at_joint, rel=1e-6)
     half = orifice(p, T, p * (1 - 0.0025), T, CDA, 0.995)
     assert half == pytest.approx(0.5 * at_joint, rel=1e-9)
+
+
+def test_kernel_caches_are_dropped_when_any_kernel_source_changes(tmp_path, monkeypatch):
+    """numba caches a kernel against its own file only; a changed callee in another file must drop them all."""
+    from ros_heavyhaul import kernel_cache as kc
+    pkg = tmp_path / "pkg"
+    (pkg / "__pycache__").mkdir(parents=True)
+    for name in ("kern_a.py", "kern_b.py", "parameters.py"):
+        (pkg / name).write_text(f"# {name}\n")
+    monkeypatch.setattr(kc, "PACKAGE", pkg)
+    monkeypatch.setattr(kc, "CACHE_DIR", pkg / "__pycache__")
+    monkeypatch.setattr(kc, "STAMP", pkg / "__pycache__" / "kernels.sha256")
+    cached = pkg / "__pycache__" / "kern_a.step-10.py311.nbi"
+    cached.write_text("x")
+    assert kc.ensure_fresh() and not cached.exists()          # first use: no stamp, caches dropped
+    cached.write_text("x")
+    assert not kc.ensure_fresh() and cached.exists()          # unchanged sources: caches kept
+    (pkg / "kern_b.py").write_text("# changed callee\n")
+    assert kc.ensure_fresh() and not cached.exists()          # a callee changed: every kernel cache dropped

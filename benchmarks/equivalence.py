@@ -1,0 +1,95 @@
+"""The partitioned brake model against the unsplit one, over the communication step.
+
+    python benchmarks/equivalence.py                       # validation_50kpa and reduction_100kpa, 1-20 ms
+    python benchmarks/equivalence.py --steps 10 --cases validation_50kpa
+
+For every case and exchange step it runs the scenario twice in one process (the schedule is the graph's,
+so a graph run gives the same numbers; tests/test_graph.py checks that): with the scenario's sub-models
+and with ``brake.submodels=1`` (the unsplit reference at the same exchange step). It prints the largest
+brake-cylinder pressure difference over every wagon and recorded time (10 Hz) and in the per-wagon maxima,
+the largest difference in brake start time, and the relative difference of the largest tensile and
+compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %).
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ros_heavyhaul.bagread import read_run  # noqa: E402
+from ros_heavyhaul.report import build_report  # noqa: E402
+
+
+def run(case: str, out: Path, sets: list[str]) -> Path:
+    if (out / "metadata.yaml").exists():
+        return out
+    cmd = [sys.executable, "-m", "ros_heavyhaul.cli", "run", str(ROOT / "scenarios" / f"{case}.yaml"), "--inproc",
+           "--bag", str(out), "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, cwd=ROOT, capture_output=True)
+    return out
+
+
+def compare(split: Path, whole: Path) -> dict:
+    a, b = read_run(split), read_run(whole)
+    ra, rb = build_report(a), build_report(b)
+    n = min(len(a.brake_t_ns), len(b.brake_t_ns))
+    bc = float(np.max(np.abs(a.bc_pa[:n] - b.bc_pa[:n]))) / 1e3
+    bc_max = max(abs(x - y) for x, y in zip(ra["brake"]["wagon_bc_max_kpa"], rb["brake"]["wagon_bc_max_kpa"]))
+    starts = [(x, y) for x, y in zip(ra["brake"]["wagon_brake_start_s"], rb["brake"]["wagon_brake_start_s"])]
+    dt_start = max((abs(x - y) for x, y in starts if x is not None and y is not None), default=0.0)
+    missing = sum((x is None) != (y is None) for x, y in starts)
+
+    def rel(key):
+        x, y = ra["couplers"][key]["kn"], rb["couplers"][key]["kn"]
+        return 100.0 * abs(x - y) / y
+
+    return {"bc_kpa": bc, "bc_max_kpa": bc_max, "start_s": dt_start, "start_missing": missing,
+            "tension_pct": rel("largest_tension"), "compression_pct": rel("largest_compression")}
+
+
+def main() -> int:
+    p = argparse.ArgumentParser()
+    p.add_argument("--cases", default="validation_50kpa,reduction_100kpa")
+    p.add_argument("--steps", default="1,2,5,10,20", help="exchange steps [ms]")
+    p.add_argument("--out", default=str(ROOT / "bags" / "equivalence"))
+    p.add_argument("--jobs", type=int, default=2)
+    a = p.parse_args()
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    steps = [float(s) for s in a.steps.split(",")]
+    jobs = []
+    for case in a.cases.split(","):
+        for ms in steps:
+            sub = min(ms, 1.0)                # the integration steps must divide the exchange step
+            common = [f"schedule.exchange_step_ms={ms:g}", f"schedule.brake_substep_ms={sub:g}",
+                      f"schedule.dynamics_substep_ms={sub:g}"]
+            jobs.append((case, ms, out / f"{case}_{ms:g}ms_split", common))
+            jobs.append((case, ms, out / f"{case}_{ms:g}ms_whole", common + ["brake.submodels=1"]))
+    with ThreadPoolExecutor(a.jobs) as pool:
+        list(pool.map(lambda j: run(j[0], j[2], j[3]), jobs))
+    print("| case | exchange step | max BC difference (10 Hz samples / per-wagon maxima) | max brake start "
+          "difference | largest tension difference | largest compression difference | within 2 kPa, 0.05 s, 2 % |")
+    print("|---|---:|---|---:|---:|---:|---|")
+    for case in a.cases.split(","):
+        for ms in steps:
+            c = compare(out / f"{case}_{ms:g}ms_split", out / f"{case}_{ms:g}ms_whole")
+            ok = (max(c["bc_kpa"], c["bc_max_kpa"]) <= 2.0 and c["start_s"] <= 0.05 and c["start_missing"] == 0
+                  and c["tension_pct"] <= 2.0 and c["compression_pct"] <= 2.0)
+            missing = f" ({c['start_missing']} wagons braked in one run only)" if c["start_missing"] else ""
+            print(f"| {case} | {ms:g} ms | {c['bc_kpa']:.3f} / {c['bc_max_kpa']:.3f} kPa | {c['start_s']:.3f} s{missing} | "
+                  f"{c['tension_pct']:.2f} % | {c['compression_pct']:.2f} % | {'yes' if ok else 'no'} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,44 @@
+"""Numba caches each compiled kernel against its own source file only: a kernel that calls into another
+module (``kern_brake`` inlines ``kern_valve.step``, which calls ``kern_gas.orifice``) keeps running the old
+callee after the callee's file changes. This module stamps the caches with a hash of every kernel source
+and drops all of them when any source differs, before the first kernel is loaded."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent
+CACHE_DIR = PACKAGE / "__pycache__"
+STAMP = CACHE_DIR / "kernels.sha256"
+
+
+def sources_hash() -> str:
+    h = hashlib.sha256()
+    for f in sorted(PACKAGE.glob("kern_*.py")) + [PACKAGE / "parameters.py"]:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def ensure_fresh() -> bool:
+    """Drop stale kernel caches; True when something was dropped."""
+    digest = sources_hash()
+    try:
+        if STAMP.read_text() == digest:
+            return False
+    except OSError:
+        pass
+    dropped = False
+    for f in list(CACHE_DIR.glob("kern_*.nbi")) + list(CACHE_DIR.glob("kern_*.nbc")):
+        try:
+            f.unlink()
+            dropped = True
+        except OSError:
+            pass
+    try:
+        CACHE_DIR.mkdir(exist_ok=True)
+        STAMP.write_text(digest)
+    except OSError:
+        pass
+    return dropped
