@@ -104,8 +104,34 @@ class BrakeSubmodel:
         self.release_ns: int | None = None
         self.bc_at_release_pa = np.zeros(n)
         self.port_mass_out_kg = 0.0
+        # own mass flux through each interface face during the last round, towards the rear [kg]
+        self.last_front_flux_kg = 0.0
+        self.last_rear_flux_kg = 0.0
 
     # ------------------------------------------------------------------ inputs
+    def reconcile(self, front_neighbour_flux_kg: float | None, rear_neighbour_flux_kg: float | None) -> None:
+        """Exact mass conservation across the interfaces: both sides of an interface computed last round's
+        face flux from their own (lagged) ghost data, so the two estimates differ slightly. Each side now
+        moves its boundary cell to the mean of the two (the neighbour's estimate came in its BoundaryState),
+        so what one sub-model sent is exactly what the other received, one round late. The cell keeps its
+        temperature and velocity; the face ledgers take the correction, so each sub-model's held + out
+        balance stays exact and the interface terms of two neighbours cancel."""
+        pipe = self.pipe
+        if front_neighbour_flux_kg is not None:
+            mean = 0.5 * (self.last_front_flux_kg + front_neighbour_flux_kg)
+            self._add_mass(0, mean - self.last_front_flux_kg)         # received `own`, should have received `mean`
+            pipe.front_mass_out_kg -= mean - self.last_front_flux_kg
+        if rear_neighbour_flux_kg is not None:
+            mean = 0.5 * (self.last_rear_flux_kg + rear_neighbour_flux_kg)
+            self._add_mass(pipe.n - 1, self.last_rear_flux_kg - mean)  # sent `own`, should have sent `mean`
+            pipe.rear_mass_out_kg += mean - self.last_rear_flux_kg
+
+    def _add_mass(self, cell: int, dm_kg: float) -> None:
+        pipe = self.pipe
+        scale = 1.0 + dm_kg / pipe.mass_kg[cell]
+        pipe.mass_kg[cell] *= scale
+        pipe.momentum[cell] *= scale
+        pipe.energy_j[cell] *= scale
     def set_ghosts(self, front: GhostState | None, rear: GhostState | None) -> None:
         self.pipe.front, self.pipe.rear = front, rear
 
@@ -143,6 +169,7 @@ class BrakeSubmodel:
         self.port_mass_out_kg += acc[1]
         pipe.front_mass_out_kg += acc[2]
         pipe.rear_mass_out_kg += acc[3]
+        self.last_front_flux_kg, self.last_rear_flux_kg = -acc[2], acc[3]
         return self.output(step, acc[2], acc[3])
 
     # ------------------------------------------------------------------ outputs

@@ -65,6 +65,7 @@ class BrakeStepper:
         if self.index < self.n:
             rear = boundary_at(neighbour_boundaries[self.index + 1], self.index)
         self.sub.set_ghosts(_ghost(front), _ghost(rear))
+        self.sub.reconcile(front.mass_flux_kg if front else None, rear.mass_flux_kg if rear else None)
         for v in self.sub.port_vehicle:
             self.sub.set_relays(v, relays_for(v, loco, eot, *self._relay_band))
         tm = self.model.timing

@@ -123,3 +123,33 @@ def test_deep_service_reduction_does_not_trip_emergency():
     bc = np.concatenate([b.brake_cylinder_pa for b in last.brakes.values()])
     assert np.all(np.abs(bp - 500e3) < 5e3)                # the pipe settles at 600 - 100 kPa, not at zero
     assert np.all((bc > 150e3) & (bc < 350e3))             # a service application, below emergency equalization
+
+
+def test_air_mass_is_conserved_across_sub_model_boundaries():
+    """Partitioned model (4 sub-models): the air held everywhere plus what left through exhausts and came in
+    from supplies, excluding what crossed interfaces, stays constant. The interface faces cancel exactly
+    once both sides have reconciled their flux estimates (one round late), so the only imbalance left is
+    the last round's not yet reconciled difference."""
+    from conftest import SCENARIOS
+    model, graph, rows = run(SCENARIOS / "test_small.yaml", "brake.tail_charger=true", "duration_s=4.0",
+                             "commands.script=[{t_s: 0.2, handle: service, reduction_kpa: 70.0}, "
+                             "{t_s: 2.5, handle: release}]", every=1)
+    n = model.n_submodels
+    assert n == 4
+
+    held_plus_out = [sum(b.air_mass_kg + b.air_mass_out_kg for b in st.brakes.values()) for _, st in rows]
+    assert np.ptp(held_plus_out) / held_plus_out[0] < 1e-12        # each sub-model's own ledger
+    last = rows[-1][1].brakes
+    pending = 0.0                                                  # the last round's unreconciled differences
+    gross = 0.0
+    for j in range(1, n):
+        rear = next(b for b in last[j].boundaries if b.interface == j)
+        front = next(b for b in last[j + 1].boundaries if b.interface == j)
+        pending += abs(rear.mass_flux_kg - front.mass_flux_kg)
+        gross += abs(rear.mass_flux_kg)
+    faces = sum(graph.brakes[j].sub.pipe.front_mass_out_kg + graph.brakes[j].sub.pipe.rear_mass_out_kg
+                for j in range(1, n + 1))
+    # interface face ledgers of neighbours cancel but for the pending last round
+    assert abs(faces) <= pending + 1e-15 * held_plus_out[0]
+    assert pending < 1e-6 * held_plus_out[0]                       # and that is one round's worth, tiny
+    assert gross > 0.0
