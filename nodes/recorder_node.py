@@ -20,7 +20,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args, spin_until_finished
-from ros_heavyhaul.graph_plan import RECORDER, plan, topics
+from ros_heavyhaul.graph_plan import RECORDER, plan, recorded_topics
 from ros_heavyhaul.recording import BagWriter, Decimator, recording_rates
 from ros_heavyhaul.runmeta import run_metadata
 
@@ -39,7 +39,7 @@ class RecorderNode(Node):
         self.model = model
         tm = model.timing
         self.dt_ns = tm.dt_ns
-        self.topics = topics(model)
+        self.topics = recorded_topics(model)
         self.state_topics = [t for p in plan(model) for t in p.publishes]
         rates, default_hz = recording_rates(model.scenario)
         self.dec = Decimator(tm.dt_ns, tm.n_rounds * tm.dt_ns, rates, default_hz)

@@ -15,7 +15,7 @@ from mcap.exceptions import McapError
 from mcap.records import Channel, Message
 from mcap.stream_reader import StreamReader
 
-from .graph_plan import plan, topics
+from .graph_plan import plan, recorded_topics
 from .model import Model
 from .recording import BagWriter
 from .runmeta import run_metadata
@@ -35,7 +35,7 @@ def recover_bag(bag: Path, model: Model, reason: str) -> bool:
     if (bag / "metadata.yaml").exists() or not partials:
         return False
     src = partials[0]
-    known = topics(model)
+    known = recorded_topics(model)
     state_topics = [t for p in plan(model) for t in p.publishes]
     latest = {t: -1 for t in state_topics}
     dt_ns = model.timing.dt_ns

@@ -26,6 +26,9 @@ class Boundary:
     temperature_k: float
     velocity_m_s: float
     mass_flux_kg: float            # towards the rear, over the round
+    pressure2_pa: float = 0.0      # the second cell from the interface (absolute), for the ghost's slope
+    temperature2_k: float = 0.0
+    velocity2_m_s: float = 0.0
 
 
 @dataclass
@@ -178,9 +181,13 @@ class BrakeSubmodel:
         atm = ATMOSPHERE_ABS_PA
         boundaries = []
         if self.span.index > 1:
-            boundaries.append(Boundary(self.span.index - 1, float(p[0]), float(t[0]), float(u[0]), -front_out_kg))
+            k = min(1, p.size - 1)
+            boundaries.append(Boundary(self.span.index - 1, float(p[0]), float(t[0]), float(u[0]), -front_out_kg,
+                                       float(p[k]), float(t[k]), float(u[k])))
         if self.span.index < self.n_spans:
-            boundaries.append(Boundary(self.span.index, float(p[-1]), float(t[-1]), float(u[-1]), rear_out_kg))
+            k = max(p.size - 2, 0)
+            boundaries.append(Boundary(self.span.index, float(p[-1]), float(t[-1]), float(u[-1]), rear_out_kg,
+                                       float(p[k]), float(t[k]), float(u[k])))
         cells = np.array(self.port_cell, dtype=int)
         return BrakeOutput(
             step=step, submodel=self.span.index,

@@ -71,7 +71,9 @@ def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wa
 # ---------------------------------------------------------------- brake
 def brake_msg(types: Types, out: BrakeOutput, t_ns: int) -> Any:
     bnds = [types["BoundaryState"](interface=b.interface, pressure_pa=b.pressure_pa, temperature_k=b.temperature_k,
-                                   velocity_m_s=b.velocity_m_s, mass_flux_kg=b.mass_flux_kg) for b in out.boundaries]
+                                   velocity_m_s=b.velocity_m_s, mass_flux_kg=b.mass_flux_kg,
+                                   pressure2_pa=b.pressure2_pa, temperature2_k=b.temperature2_k,
+                                   velocity2_m_s=b.velocity2_m_s) for b in out.boundaries]
     return types["BrakeStates"](
         header=header(types, t_ns), step=out.step, submodel=out.submodel, first_wagon=out.first_wagon,
         brake_pipe_pa=arr(types, 'f64', out.brake_pipe_pa), aux_reservoir_pa=arr(types, 'f64', out.aux_reservoir_pa),
@@ -84,7 +86,8 @@ def brake_msg(types: Types, out: BrakeOutput, t_ns: int) -> Any:
 
 def boundaries_from(msg: Any) -> list[Boundary]:
     return [Boundary(int(b.interface), float(b.pressure_pa), float(b.temperature_k), float(b.velocity_m_s),
-                     float(b.mass_flux_kg)) for b in msg.boundaries]
+                     float(b.mass_flux_kg), float(b.pressure2_pa), float(b.temperature2_k), float(b.velocity2_m_s))
+            for b in msg.boundaries]
 
 
 # ---------------------------------------------------------------- locomotives

@@ -40,6 +40,16 @@ def topics(model: Model) -> dict[str, str]:
     return out
 
 
+# Lockstep traffic the bag does not keep: one StepDone per node and round costs the recorder a callback each
+# (11 a round in the full graph) and carries nothing physical; the coordinator's per-node compute and wait
+# statistics go to coordinator.json and the run's metadata instead.
+NOT_RECORDED = ("/lockstep/done",)
+
+
+def recorded_topics(model: Model) -> dict[str, str]:
+    return {t: ty for t, ty in topics(model).items() if t not in NOT_RECORDED}
+
+
 def plan(model: Model) -> list[NodePlan]:
     nodes: list[NodePlan] = []
     n = model.n_submodels
@@ -64,7 +74,7 @@ def plan(model: Model) -> list[NodePlan]:
 
 def expected_subscribers(model: Model) -> dict[str, int]:
     """How many subscriptions each topic must have matched before round 0 (the recorder counts)."""
-    counts = {t: 1 for t in topics(model)}                     # the recorder reads every topic
+    counts = {t: int(t in recorded_topics(model)) for t in topics(model)}   # the recorder reads what it records
     for node in plan(model):
         for t in node.inputs:
             counts[t] += 1

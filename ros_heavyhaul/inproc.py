@@ -8,7 +8,7 @@ from pathlib import Path
 
 from . import codec
 from .commands import Command
-from .graph_plan import brake_topic, topics
+from .graph_plan import brake_topic, recorded_topics
 from .model import Model
 from .progress import Progress
 from .recording import BagWriter, Decimator, recording_rates, rosbags_types
@@ -38,7 +38,7 @@ def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False) -> dict:
     dec = Decimator(tm.dt_ns, t_end, rates, default_hz)
     wall0 = time.perf_counter()
     graph = InprocGraph(model)
-    bag = BagWriter(bag_path, topics(model))
+    bag = BagWriter(bag_path, recorded_topics(model))
     progress = Progress(t_end, quiet=quiet)
     try:
         record_states(bag, types, dec, graph.states, 0)

@@ -70,6 +70,18 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, 
             sr[i] = _minmod(rho[i] - rho[i - 1], rho[i + 1] - rho[i])
             su[i] = _minmod(u[i] - u[i - 1], u[i + 1] - u[i])
             sp[i] = _minmod(p[i] - p[i - 1], p[i + 1] - p[i])
+        # a neighbour's ghost cell gets its slope from the neighbour's second cell, so the interface face is
+        # reconstructed as it is inside an unsplit pipe (closed ends and unknown second cells keep slope 0)
+        if ends[0] < 0.5 and ends.size > 8 and ends[8] > 0.0:
+            r2, u2, p2 = ends[8] / (R * ends[9]), ends[10], ends[8]
+            sr[0] = _minmod(rho[0] - r2, rho[1] - rho[0])
+            su[0] = _minmod(u[0] - u2, u[1] - u[0])
+            sp[0] = _minmod(p[0] - p2, p[1] - p[0])
+        if ends[4] < 0.5 and ends.size > 8 and ends[11] > 0.0:
+            r2, u2, p2 = ends[11] / (R * ends[12]), ends[13], ends[11]
+            sr[n + 1] = _minmod(rho[n + 1] - rho[n], r2 - rho[n + 1])
+            su[n + 1] = _minmod(u[n + 1] - u[n], u2 - u[n + 1])
+            sp[n + 1] = _minmod(p[n + 1] - p[n], p2 - p[n + 1])
     f_front = 0.0
     f_rear = 0.0
     for i in range(n):

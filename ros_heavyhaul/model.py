@@ -282,8 +282,8 @@ def build_model(sc: dict) -> Model:
                          "none: set brake.enabled: false)")
     if sc["dynamics"]["model"] == "benchmark" and model.brake_enabled:
         raise ValueError(f"{sc['_file']}: dynamics.model = benchmark has no air brakes: set brake.enabled: false")
-    from .graph_plan import topics
-    known = topics(model)
+    from .graph_plan import recorded_topics
+    known = recorded_topics(model)
     for topic in sc["recording"]["topic_rates_hz"]:
         if topic not in known:
             raise ValueError(f"{sc['_file']}: recording.topic_rates_hz.{topic}: no such topic in this run "

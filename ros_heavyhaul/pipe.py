@@ -26,11 +26,15 @@ from .parameters import CV_AIR_J_KGK, R_AIR_J_KGK
 
 @dataclass
 class GhostState:
-    """Primitive state of a ghost cell (a neighbour sub-model's boundary cell)."""
+    """Primitive state of a ghost cell (a neighbour sub-model's boundary cell) and of the cell beyond it
+    (the neighbour's second cell), which gives the ghost its MUSCL slope; pressure 0 = not known (slope 0)."""
 
     pressure_abs_pa: float
     temperature_k: float
     velocity_m_s: float
+    pressure2_abs_pa: float = 0.0
+    temperature2_k: float = 0.0
+    velocity2_m_s: float = 0.0
 
 
 class PipeSegment:
@@ -58,13 +62,15 @@ class PipeSegment:
         self.rear_mass_out_kg = 0.0                   # air that left through the rear face (towards the rear)
 
     def ends(self) -> np.ndarray:
-        """The ghost description the kernel takes: [front_closed, p, T, u, rear_closed, p, T, u]."""
-        out = np.zeros(8)
-        for k, g in ((0, self.front), (4, self.rear)):
+        """The ghost description the kernel takes: [front_closed, p, T, u, rear_closed, p, T, u,
+        front p2, T2, u2, rear p2, T2, u2] (second cells: p2 = 0 when unknown)."""
+        out = np.zeros(14)
+        for k, k2, g in ((0, 8, self.front), (4, 11, self.rear)):
             if g is None:
                 out[k] = 1.0
             else:
                 out[k + 1:k + 4] = (g.pressure_abs_pa, g.temperature_k, g.velocity_m_s)
+                out[k2:k2 + 3] = (g.pressure2_abs_pa, g.temperature2_k, g.velocity2_m_s)
         return out
 
     def primitives(self):

@@ -31,7 +31,8 @@ from .pipe import GhostState
 
 
 def _ghost(b: Boundary | None) -> GhostState | None:
-    return None if b is None else GhostState(b.pressure_pa, b.temperature_k, b.velocity_m_s)
+    return None if b is None else GhostState(b.pressure_pa, b.temperature_k, b.velocity_m_s,
+                                             b.pressure2_pa, b.temperature2_k, b.velocity2_m_s)
 
 
 def boundary_at(out: BrakeOutput | list[Boundary], interface: int) -> Boundary:
