@@ -22,7 +22,7 @@ class BrakeSubmodelNode(LockstepNode):
         bnds = {j: codec.boundaries_from(inputs[brake_topic(j)]) for j in self.stepper.neighbours}
         loco = codec.loco_from(inputs["/loco/state"]) if "/loco/state" in inputs else None
         eot = codec.eot_from(inputs["/eot/state"]) if "/eot/state" in inputs else None
-        out = self.stepper.round(k, t_ns, cmd, bnds, loco, eot)
+        out = self.physics(self.stepper.round, k, t_ns, cmd, bnds, loco, eot)
         return [(self.topic, codec.brake_msg(TYPES, out, t_ns + self.dt_ns))]
 
 

@@ -74,7 +74,9 @@ class LockstepNode(Node):
     """Base of the physics nodes. Subclasses implement ``initial`` and ``compute``."""
 
     def __init__(self, name: str, model: Model):
-        super().__init__(name, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        # no parameter services: six services per node would join every wait of the executor, each round
+        super().__init__(name, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)],
+                         start_parameter_services=False)
         self.model = model
         me = next(p for p in plan(model) if p.name == name)
         self.plan = me
@@ -92,6 +94,8 @@ class LockstepNode(Node):
         self.tick_wall = 0.0
         self.published_initial = False
         self.finished = Future()
+        self.physics_s = 0.0                 # time inside the physics core during the current round
+        self.cpu_mark = time.process_time()
         # the handshake runs before /clock moves: it needs a wall-clock (steady) timer, not sim time
         self.ready_timer = self.create_timer(0.05, self.on_ready_check, clock=STEADY_CLOCK)
 
@@ -135,13 +139,25 @@ class LockstepNode(Node):
         inputs = {t: self.inbox.pop((t, k)) for t in self.plan.inputs}
         for key in [key for key in self.inbox if key[1] < k]:
             del self.inbox[key]
+        self.physics_s = 0.0
         t0 = time.perf_counter()
         outputs = self.compute(k, int(tick.t_ns), codec.command_from(tick.command), inputs)
         t1 = time.perf_counter()
         for topic, out in outputs:
             self.pubs[topic].publish(out)
+        t2 = time.perf_counter()
+        cpu = time.process_time()
         t_end = int(tick.t_ns) + int(tick.dt_ns)
-        self.done_pub.publish(codec.done_msg(TYPES, k, t_end, self.get_name(), t1 - t0, t0 - self.tick_wall))
+        self.done_pub.publish(codec.done_msg(TYPES, k, t_end, self.get_name(), t1 - t0, t0 - self.tick_wall,
+                                             self.physics_s, t2 - t1, cpu - self.cpu_mark))
+        self.cpu_mark = cpu
+
+    def physics(self, fn, *args):
+        """Call into the physics core, timing it (StepDone.physics_s)."""
+        t0 = time.perf_counter()
+        out = fn(*args)
+        self.physics_s += time.perf_counter() - t0
+        return out
 
     # ------------------------------------------------------------------ to implement
     def initial(self) -> list[tuple[str, Any]]:

@@ -18,13 +18,14 @@ from rosgraph_msgs.msg import Clock
 from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, node_args, spin_until_finished
 from ros_heavyhaul import codec
 from ros_heavyhaul.commands import Command
+from ros_heavyhaul.recording import Decimator, recording_rates
 from ros_heavyhaul.graph_plan import COORDINATOR, expected_subscribers, lockstep_names
 from ros_heavyhaul.progress import Progress
 
 
 class CoordinatorNode(Node):
     def __init__(self, model, run_dir: Path):
-        super().__init__(COORDINATOR)
+        super().__init__(COORDINATOR, start_parameter_services=False)
         self.model = model
         self.run_dir = run_dir
         tm = model.timing
@@ -36,6 +37,11 @@ class CoordinatorNode(Node):
         self.wait_for_user = model.scenario["commands"]["wait_for_user"]
         self.step_pub = self.create_publisher(Step, "/lockstep/step", LOCKSTEP_QOS)
         self.clock_pub = self.create_publisher(Clock, "/clock", LOCKSTEP_QOS)
+        # /clock at the recording clock rate (recording.clock_rate_hz, 10 Hz by default), not every round: every
+        # node's time source takes each /clock message (a callback per node), and the lockstep itself runs on
+        # the exact times the Step ticks carry; node clocks (log stamps, tools) then move in those steps
+        rates, default_hz = recording_rates(model.scenario)
+        self.clock_dec = Decimator(model.timing.dt_ns, model.timing.n_rounds * model.timing.dt_ns, rates, default_hz)
         self.cmd_pub = self.create_publisher(DriverCommand, "/lockstep/command", LOCKSTEP_QOS)
         self.create_subscription(StepDone, "/lockstep/done", self.on_done, LOCKSTEP_QOS)
         self.create_subscription(DriverCommand, "/driver_command", self.on_driver_command, COMMAND_QOS)
@@ -52,6 +58,10 @@ class CoordinatorNode(Node):
         self.run_wall0 = 0.0
         self.compute_s: dict[str, float] = {n: 0.0 for n in self.names}
         self.wait_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.physics_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.publish_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.cpu_s: dict[str, float] = {n: 0.0 for n in self.names}
+        self.cpu0 = time.process_time()
         self.status = ""
         self.progress = Progress(self.n_rounds * self.dt_ns)
         self.finished = Future()
@@ -71,12 +81,16 @@ class CoordinatorNode(Node):
             self.done.add(msg.node)
             self.compute_s[msg.node] += msg.compute_s
             self.wait_s[msg.node] += msg.wait_s
+            self.physics_s[msg.node] += msg.physics_s
+            self.publish_s[msg.node] += msg.publish_s
+            self.cpu_s[msg.node] += msg.cpu_s
             if len(self.done) == len(self.names):
                 self.next_round()
 
     # ------------------------------------------------------------------ rounds
     def start_rounds(self) -> None:
         self.phase = "running"
+        self.cpu0 = time.process_time()
         self.run_wall0 = time.perf_counter()
         self.next_round()
 
@@ -95,7 +109,8 @@ class CoordinatorNode(Node):
         if self.in_force != self.cmd_published:
             self.cmd_pub.publish(codec.command_msg(TYPES, self.in_force, t_ns))
             self.cmd_published = self.in_force
-        self.clock_pub.publish(Clock(clock=codec.header(TYPES, t_ns).stamp))
+        if self.clock_dec.keep("/clock", t_ns):
+            self.clock_pub.publish(Clock(clock=codec.header(TYPES, t_ns).stamp))
         self.round_wall = time.perf_counter()
         self.step_pub.publish(codec.step_msg(TYPES, self.k, t_ns, self.dt_ns, self.in_force))
         self.progress.update(t_ns)
@@ -140,7 +155,11 @@ class CoordinatorNode(Node):
         stats = {"status": status, "rounds_completed": completed, "rounds": self.n_rounds, "wall_s": wall,
                  "ms_per_round": per(wall), "lockstep_nodes": len(self.names),
                  "compute_ms_per_round": {n: per(v) for n, v in self.compute_s.items()},
-                 "wait_ms_per_round": {n: per(v) for n, v in self.wait_s.items()}}
+                 "wait_ms_per_round": {n: per(v) for n, v in self.wait_s.items()},
+                 "physics_ms_per_round": {n: per(v) for n, v in self.physics_s.items()},
+                 "publish_ms_per_round": {n: per(v) for n, v in self.publish_s.items()},
+                 "cpu_ms_per_round": {n: per(v) for n, v in self.cpu_s.items()},
+                 "coordinator_cpu_ms_per_round": per(time.process_time() - self.cpu0)}
         (self.run_dir / "coordinator.json").write_text(json.dumps(stats, indent=1))
         if not status.startswith("completed"):
             self.get_logger().error(status)

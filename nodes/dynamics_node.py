@@ -22,7 +22,7 @@ class DynamicsNode(LockstepNode):
 
     def compute(self, k, t_ns, cmd, inputs):
         bc = {j: np.asarray(inputs[brake_topic(j)].brake_cylinder_pa) for j in range(1, self.n_sub + 1)}
-        out = self.stepper.round(k, t_ns, bc, codec.loco_from(inputs["/loco/state"]))
+        out = self.physics(self.stepper.round, k, t_ns, bc, codec.loco_from(inputs["/loco/state"]))
         return [("/train/state", codec.train_msg(TYPES, out, t_ns + self.dt_ns))]
 
 

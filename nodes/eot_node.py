@@ -17,7 +17,7 @@ class EotNode(LockstepNode):
         return [("/eot/state", codec.eot_msg(TYPES, self.stepper.initial(), 0, 0))]
 
     def compute(self, k, t_ns, cmd, inputs):
-        out = self.stepper.round(k, t_ns, cmd)
+        out = self.physics(self.stepper.round, k, t_ns, cmd)
         return [("/eot/state", codec.eot_msg(TYPES, out, k + 1, t_ns + self.dt_ns))]
 
 

@@ -34,8 +34,8 @@ def stamp_of(raw: bytes) -> int:
 
 
 class RecorderNode(Node):
-    def __init__(self, model, bag_path: Path):
-        super().__init__(RECORDER)
+    def __init__(self, model, bag_path: Path, run_dir: Path | None = None):
+        super().__init__(RECORDER, start_parameter_services=False)
         self.model = model
         tm = model.timing
         self.dt_ns = tm.dt_ns
@@ -50,6 +50,9 @@ class RecorderNode(Node):
         self.stop_wall = 0.0
         self.wall0 = 0.0
         self.finished = Future()
+        self.cpu0 = time.process_time()
+        self.n_messages = 0
+        self.run_dir = Path(run_dir) if run_dir else None
         for topic, short in self.topics.items():
             qos = COMMAND_QOS if topic == "/driver_command" else LOCKSTEP_QOS
             self.create_subscription(msg_class(short), topic, lambda raw, t=topic: self.on_message(t, raw), qos,
@@ -61,6 +64,7 @@ class RecorderNode(Node):
         return max(min(self.latest_state.values()), 0)
 
     def on_message(self, topic: str, raw: bytes) -> None:
+        self.n_messages += 1
         t_ns = stamp_of(raw)
         if topic in self.latest_state:
             s = t_ns // self.dt_ns
@@ -99,14 +103,27 @@ class RecorderNode(Node):
             self.bag.write_raw(topic, t_ns, raw)
         self.bag.set_custom("heavyhaul.run", json.dumps(meta))
         self.bag.close()
+        self.write_profile()
         self.finished.set_result(True)
+
+    def write_profile(self) -> None:
+        """The recorder's own cost per round, beside the coordinator's statistics (profiling only)."""
+        if self.run_dir is None:
+            return
+        rounds = max(self.completed_rounds(), 1)
+        try:
+            (self.run_dir / "recorder.json").write_text(json.dumps({
+                "cpu_ms_per_round": 1e3 * (time.process_time() - self.cpu0) / rounds,
+                "messages_per_round": self.n_messages / rounds}))
+        except OSError:
+            pass
 
 
 def main(argv=None) -> int:
     args = node_args(argv)
     signal.signal(signal.SIGTERM, _terminate)
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
-    node = RecorderNode(load_model(args.scenario_json), Path(args.bag))
+    node = RecorderNode(load_model(args.scenario_json), Path(args.bag), Path(args.scenario_json).parent)
     try:
         spin_until_finished(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -64,8 +64,10 @@ def step_msg(types: Types, step: int, t_ns: int, dt_ns: int, cmd: Command, stop:
                          command=command_msg(types, cmd, t_ns), stop=stop, status=status)
 
 
-def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wait_s: float) -> Any:
-    return types["StepDone"](header=header(types, t_ns), step=step, node=node, compute_s=compute_s, wait_s=wait_s)
+def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wait_s: float,
+             physics_s: float = 0.0, publish_s: float = 0.0, cpu_s: float = 0.0) -> Any:
+    return types["StepDone"](header=header(types, t_ns), step=step, node=node, compute_s=compute_s, wait_s=wait_s,
+                             physics_s=physics_s, publish_s=publish_s, cpu_s=cpu_s)
 
 
 # ---------------------------------------------------------------- brake

@@ -102,6 +102,9 @@ class Graph:
                 lease.release()
         stats_path = run_dir / "coordinator.json"
         stats = json.loads(stats_path.read_text()) if stats_path.exists() else {}
+        rec_path = run_dir / "recorder.json"
+        if rec_path.exists():
+            stats["recorder"] = json.loads(rec_path.read_text())
         if status == "completed" and not os.environ.get("HEAVYHAUL_KEEP_LOGS"):
             shutil.rmtree(run_dir, ignore_errors=True)      # logs are kept when a run fails
         return GraphResult(status, self.bag, run_dir, lease.domain_id, stats, time.perf_counter() - wall0,

@@ -1,0 +1,69 @@
+"""Cost of the node graph per lockstep round, and where it goes (printed numbers, not a timed test).
+
+    python benchmarks/bench_graph.py                                  # validation_50kpa, 20 s, full graph
+    python benchmarks/bench_graph.py --set duration_s=100             # the whole 100 s case
+    python benchmarks/bench_graph.py --scenario scenarios/test_small.yaml
+
+Per node and round (from the StepDone acknowledgements the coordinator sums): physics (inside the core),
+conversion (messages to core types and back), publish (rclpy serialization and the DDS write), wait (tick
+received until every input of the round is in), and CPU time of the process, whose rest after physics,
+conversion and publishing is the executor: taking and deserializing messages, callbacks, timers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ros_heavyhaul.launcher import Graph  # noqa: E402
+from ros_heavyhaul.model import build_model  # noqa: E402
+from ros_heavyhaul.scenario import load_scenario  # noqa: E402
+
+
+def main() -> int:
+    p = argparse.ArgumentParser()
+    p.add_argument("--scenario", default=str(ROOT / "scenarios" / "validation_50kpa.yaml"))
+    p.add_argument("--set", action="append", default=[])
+    a = p.parse_args()
+    sets = a.set if any(s.startswith("duration_s=") for s in a.set) else a.set + ["duration_s=20"]
+    model = build_model(load_scenario(a.scenario, sets))
+    with tempfile.TemporaryDirectory() as d:
+        res = Graph(model, Path(d) / "bag", quiet=True).run()
+    s = res.stats
+    if res.status != "completed":
+        print(f"run {res.status}")
+        return 1
+    dt_ms = model.timing.dt_ns / 1e6
+    ms = s["ms_per_round"]
+    print(f"{model.scenario['name']}: {model.consist.n_vehicles} vehicles, {s['lockstep_nodes']} lockstep nodes + "
+          f"coordinator + recorder, exchange {dt_ms:g} ms, {s['rounds_completed']} rounds: {ms:.2f} ms per round, "
+          f"real-time factor {dt_ms / ms:.2f} (this machine: {__import__('os').cpu_count()} cores)")
+    print("\nper round [ms]      physics  convert  publish     wait      cpu  executor (cpu - physics - convert - publish)")
+    total = {"physics": 0.0, "convert": 0.0, "publish": 0.0, "cpu": 0.0}
+    for n in s["compute_ms_per_round"]:
+        ph, co = s["physics_ms_per_round"][n], s["compute_ms_per_round"][n]
+        pu, wa, cpu = s["publish_ms_per_round"][n], s["wait_ms_per_round"][n], s["cpu_ms_per_round"][n]
+        conv = co - ph
+        print(f"  {n:<16} {ph:8.3f} {conv:8.3f} {pu:8.3f} {wa:8.3f} {cpu:8.3f} {cpu - ph - conv - pu:8.3f}")
+        for k, v in (("physics", ph), ("convert", conv), ("publish", pu), ("cpu", cpu)):
+            total[k] += v
+    coord = s.get("coordinator_cpu_ms_per_round") or 0.0
+    rec = s.get("recorder", {})
+    print(f"  {'coordinator':<16} {'':8} {'':8} {'':8} {'':8} {coord:8.3f}")
+    if rec:
+        print(f"  {'recorder':<16} {'':8} {'':8} {'':8} {'':8} {rec['cpu_ms_per_round']:8.3f}   "
+              f"({rec['messages_per_round']:.1f} messages per round)")
+    cpu_all = total["cpu"] + coord + rec.get("cpu_ms_per_round", 0.0)
+    print(f"\n  all processes: {cpu_all:.2f} ms CPU per round on {__import__('os').cpu_count()} cores; physics "
+          f"{total['physics']:.2f}, conversion {total['convert']:.2f}, publishing {total['publish']:.2f}, "
+          f"executor and transport {cpu_all - total['physics'] - total['convert'] - total['publish']:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
