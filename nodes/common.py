@@ -32,7 +32,8 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
 
 from ros_heavyhaul import codec
-from ros_heavyhaul.graph_plan import expected_subscribers, plan
+from ros_heavyhaul.graph_plan import decimated_publications, expected_subscribers, plan
+from ros_heavyhaul.recording import Decimator, recording_rates
 from ros_heavyhaul.model import Model, build_model
 
 # Reliable, keep-all: nothing the lockstep depends on may be dropped (the lockstep bounds what is in flight).
@@ -95,6 +96,11 @@ class LockstepNode(Node):
         self.published_initial = False
         self.finished = Future()
         self.physics_s = 0.0                 # time inside the physics core during the current round
+        # topics only the recorder reads go out when the recorder keeps them (and at the last state)
+        self.decimated = decimated_publications(model) & set(self.pubs)
+        rates, default_hz = recording_rates(model.scenario)
+        self.t_end_ns = model.timing.n_rounds * model.timing.dt_ns
+        self.dec = Decimator(model.timing.dt_ns, self.t_end_ns, rates, default_hz)
         self.cpu_mark = time.process_time()
         # the handshake runs before /clock moves: it needs a wall-clock (steady) timer, not sim time
         self.ready_timer = self.create_timer(0.05, self.on_ready_check, clock=STEADY_CLOCK)
@@ -143,11 +149,12 @@ class LockstepNode(Node):
         t0 = time.perf_counter()
         outputs = self.compute(k, int(tick.t_ns), codec.command_from(tick.command), inputs)
         t1 = time.perf_counter()
+        t_end = int(tick.t_ns) + int(tick.dt_ns)
         for topic, out in outputs:
-            self.pubs[topic].publish(out)
+            if topic not in self.decimated or self.dec.keep(topic, t_end):
+                self.pubs[topic].publish(out)
         t2 = time.perf_counter()
         cpu = time.process_time()
-        t_end = int(tick.t_ns) + int(tick.dt_ns)
         self.done_pub.publish(codec.done_msg(TYPES, k, t_end, self.get_name(), t1 - t0, t0 - self.tick_wall,
                                              self.physics_s, t2 - t1, cpu - self.cpu_mark))
         self.cpu_mark = cpu

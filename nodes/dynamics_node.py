@@ -6,7 +6,7 @@ import numpy as np
 
 from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
 from ros_heavyhaul import codec
-from ros_heavyhaul.graph_plan import brake_topic
+from ros_heavyhaul.graph_plan import exchange_topic
 from ros_heavyhaul.schedule import DynamicsStepper
 
 
@@ -21,7 +21,7 @@ class DynamicsNode(LockstepNode):
         return [("/train/state", codec.train_msg(TYPES, self.stepper.initial(), 0))]
 
     def compute(self, k, t_ns, cmd, inputs):
-        bc = {j: np.asarray(inputs[brake_topic(j)].brake_cylinder_pa) for j in range(1, self.n_sub + 1)}
+        bc = {j: np.asarray(inputs[exchange_topic(j)].brake_cylinder_pa) for j in range(1, self.n_sub + 1)}
         out = self.physics(self.stepper.round, k, t_ns, bc, codec.loco_from(inputs["/loco/state"]))
         return [("/train/state", codec.train_msg(TYPES, out, t_ns + self.dt_ns))]
 

@@ -20,7 +20,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args, spin_until_finished
-from ros_heavyhaul.graph_plan import RECORDER, plan, recorded_topics
+from ros_heavyhaul.graph_plan import RECORDER, decimated_publications, plan, recorded_topics
 from ros_heavyhaul.recording import BagWriter, Decimator, recording_rates
 from ros_heavyhaul.runmeta import run_metadata
 
@@ -40,7 +40,8 @@ class RecorderNode(Node):
         tm = model.timing
         self.dt_ns = tm.dt_ns
         self.topics = recorded_topics(model)
-        self.state_topics = [t for p in plan(model) for t in p.publishes]
+        self.state_topics = [t for p in plan(model) for t in p.publishes if t in self.topics]
+        self.decimated = decimated_publications(model) & set(self.state_topics)
         rates, default_hz = recording_rates(model.scenario)
         self.dec = Decimator(tm.dt_ns, tm.n_rounds * tm.dt_ns, rates, default_hz)
         self.bag = BagWriter(bag_path, self.topics)
@@ -59,9 +60,22 @@ class RecorderNode(Node):
                                      raw=True)
         self.create_timer(0.05, self.on_check_stop)
 
+    def expected_latest(self, topic: str, s: int) -> int:
+        """The newest state index <= s that ``topic`` carries: s itself, or for a decimated publication the
+        last state its publisher sends (the states the bag keeps)."""
+        if topic not in self.decimated:
+            return s
+        while s > 0 and not self.dec.keep(topic, s * self.dt_ns):
+            s -= 1
+        return s
+
     def completed_rounds(self) -> int:
         """Rounds whose every state message has arrived (state s is produced by round s-1)."""
-        return max(min(self.latest_state.values()), 0)
+        every_round = [v for t, v in self.latest_state.items() if t not in self.decimated]
+        s = max(min(every_round or list(self.latest_state.values())), 0)
+        while s > 0 and any(self.latest_state[t] < self.expected_latest(t, s) for t in self.decimated):
+            s -= 1
+        return s
 
     def on_message(self, topic: str, raw: bytes) -> None:
         self.n_messages += 1

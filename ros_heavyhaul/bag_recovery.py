@@ -36,7 +36,7 @@ def recover_bag(bag: Path, model: Model, reason: str) -> bool:
         return False
     src = partials[0]
     known = recorded_topics(model)
-    state_topics = [t for p in plan(model) for t in p.publishes]
+    state_topics = [t for p in plan(model) for t in p.publishes if t in known]
     latest = {t: -1 for t in state_topics}
     dt_ns = model.timing.dt_ns
     tmp = bag.with_name(bag.name + ".recovering")

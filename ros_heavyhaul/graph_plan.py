@@ -14,7 +14,14 @@ COORDINATOR = "coordinator"
 
 
 def brake_topic(j: int) -> str:
+    """Full per-wagon states of sub-model j, published at the recording rate (and the first and last
+    state): what the bag keeps."""
     return f"/brake/submodel_{j}/states"
+
+
+def exchange_topic(j: int) -> str:
+    """The same BrakeStates every round, for the lockstep readers (neighbours, dynamics); not recorded."""
+    return f"/brake/submodel_{j}/exchange"
 
 
 @dataclass
@@ -33,6 +40,7 @@ def topics(model: Model) -> dict[str, str]:
            "/lockstep/command": "DriverCommand", "/driver_command": "DriverCommand"}
     for j in range(1, model.n_submodels + 1):
         out[brake_topic(j)] = "BrakeStates"
+        out[exchange_topic(j)] = "BrakeStates"
     out["/loco/state"] = "LocoState"
     if model.consist.eot and model.brake_enabled:
         out["/eot/state"] = "EotState"
@@ -47,7 +55,13 @@ NOT_RECORDED = ("/lockstep/done",)
 
 
 def recorded_topics(model: Model) -> dict[str, str]:
-    return {t: ty for t, ty in topics(model).items() if t not in NOT_RECORDED}
+    return {t: ty for t, ty in topics(model).items() if t not in NOT_RECORDED and not t.endswith("/exchange")}
+
+
+def decimated_publications(model: Model) -> set[str]:
+    """State topics only the recorder reads: their publishers send only the states the bag keeps (the
+    recorder's decimation, ``recording.Decimator``), not one per round."""
+    return {brake_topic(j) for j in range(1, model.n_submodels + 1)} | {"/train/state"}
 
 
 def plan(model: Model) -> list[NodePlan]:
@@ -57,18 +71,18 @@ def plan(model: Model) -> list[NodePlan]:
     loco_subs = {model.submodel_of_vehicle(v + 1) for v in model.consist.loco_vehicles} if n else set()
     has_eot = model.consist.eot and model.brake_enabled
     for j in range(1, n + 1):
-        inputs = [brake_topic(i) for i in (j - 1, j + 1) if 1 <= i <= n]
+        inputs = [exchange_topic(i) for i in (j - 1, j + 1) if 1 <= i <= n]
         if j in loco_subs:
             inputs.append("/loco/state")
         if has_eot and j == tail_sub:
             inputs.append("/eot/state")
         nodes.append(NodePlan(f"brake_{j}", "nodes.brake_submodel_node", ["--index", str(j)],
-                              {brake_topic(j): "BrakeStates"}, inputs))
+                              {brake_topic(j): "BrakeStates", exchange_topic(j): "BrakeStates"}, inputs))
     nodes.append(NodePlan("loco_valves", "nodes.loco_valves_node", [], {"/loco/state": "LocoState"}, []))
     if has_eot:
         nodes.append(NodePlan("eot", "nodes.eot_node", [], {"/eot/state": "EotState"}, []))
     nodes.append(NodePlan("dynamics", "nodes.dynamics_node", [], {"/train/state": "TrainState"},
-                          [brake_topic(j) for j in range(1, n + 1)] + ["/loco/state"]))
+                          [exchange_topic(j) for j in range(1, n + 1)] + ["/loco/state"]))
     return nodes
 
 

@@ -91,7 +91,7 @@ def test_graph_is_deterministic_equals_inproc_and_concurrent_runs_are_isolated(t
 
 def test_brake_command_reaches_a_waiting_run(tmp_path):
     bag = tmp_path / "w"
-    proc = start(bag, "commands.wait_for_user=true", "commands.script=[]", "duration_s=1.5")
+    proc = start(bag, "commands.wait_for_user=true", "commands.script=[]", "duration_s=4")
     run = live_run_of(bag)
     sent = run_cli("brake", "service", "--reduction-kpa", "70", "--domain", run["domain_id"], timeout=120)
     assert sent.returncode == 0, sent.stderr
