@@ -1,0 +1,77 @@
+"""The efficiency case (shared/docs/system.md §5.3): unsplit against partitioned, one process.
+
+    python benchmarks/bench_efficiency.py            # 30-wagon charging and braking, and the full train
+
+For each case and split it prints the state variables per sub-model (pipe cells x 3 conserved quantities +
+14 per control valve: piston, slide valve, emergency flag, cylinder stroke, mass and energy of 5 chambers),
+the wall time of the whole run in one process, and the compute time of the busiest sub-model: the critical
+path when every sub-model runs in its own process on its own core, as in the graph.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ros_heavyhaul.commands import Command  # noqa: E402
+from ros_heavyhaul.model import build_model  # noqa: E402
+from ros_heavyhaul.scenario import load_scenario  # noqa: E402
+from ros_heavyhaul.schedule import InprocGraph, RoundStates  # noqa: E402
+from ros_heavyhaul.warmup import main as warmup  # noqa: E402
+
+VALVE_STATES = 14
+
+
+def state_variables(stepper) -> int:
+    return 3 * stepper.sub.pipe.n + VALVE_STATES * stepper.sub.valves.cm.shape[1]
+
+
+def run(path: Path, submodels: int, sets: list[str]):
+    model = build_model(load_scenario(path, sets + [f"brake.submodels={submodels}"]))
+    g = InprocGraph(model)
+    busy = {j: 0.0 for j in g.brakes}
+    t0 = time.perf_counter()
+    for k in range(model.timing.n_rounds):
+        t_ns = k * model.timing.dt_ns
+        cmd = model.script.at(t_ns, Command())
+        prev = g.states
+        bnds = {j: o.boundaries for j, o in prev.brakes.items()}
+        brakes = {}
+        for j, b in g.brakes.items():
+            s0 = time.perf_counter()
+            brakes[j] = b.round(k, t_ns, cmd, bnds, prev.loco if b.needs_loco else None,
+                                prev.eot if b.needs_eot else None)
+            busy[j] += time.perf_counter() - s0
+        loco = g.loco.round(k, t_ns, cmd)
+        eot = g.eot.round(k, t_ns, cmd) if g.eot else None
+        train = g.dynamics.round(k, t_ns, {j: o.brake_cylinder_pa for j, o in prev.brakes.items()}, prev.loco)
+        g.states = RoundStates(brakes, loco, eot, train)
+    wall = time.perf_counter() - t0
+    bc = [float(x) for o in g.states.brakes.values() for x in o.brake_cylinder_pa]
+    ar = [float(x) for o in g.states.brakes.values() for x in o.aux_reservoir_pa]
+    return model, [state_variables(b) for b in g.brakes.values()], wall, max(busy.values()), bc, ar
+
+
+def main() -> int:
+    warmup()
+    cases = [(ROOT / "scenarios/efficiency_30_wagons_charging.yaml", (1, 2), []),
+             (ROOT / "scenarios/efficiency_30_wagons_braking.yaml", (1, 2), []),
+             (ROOT / "scenarios/validation_50kpa.yaml", (1, 8), ["duration_s=20"])]
+    print("| case | sub-models | state variables per sub-model | one process wall | busiest sub-model | "
+          "last wagon AR / BC at the end |")
+    print("|---|---:|---|---:|---:|---|")
+    for path, splits, sets in cases:
+        for n in splits:
+            model, nvars, wall, busiest, bc, ar = run(path, n, sets)
+            sim = model.timing.n_rounds * model.timing.dt_ns * 1e-9
+            print(f"| {model.scenario['name']} ({sim:g} s) | {n} | {', '.join(map(str, nvars))} | {wall:.1f} s | "
+                  f"{busiest:.1f} s | {ar[-1] / 1e3:.1f} / {bc[-1] / 1e3:.1f} kPa |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,85 @@
+"""Single-wagon test stand curves (issue: brake model): initial charging, then from the charged state a
+50 kPa reduction, a full service (170 kPa) and an emergency, each followed by a release; one PNG.
+
+    python benchmarks/stand_curves.py        # writes docs/results/stand_curves.png and prints the numbers
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ros_heavyhaul.commands import Command  # noqa: E402
+from ros_heavyhaul.model import build_model  # noqa: E402
+from ros_heavyhaul.scenario import load_scenario  # noqa: E402
+from ros_heavyhaul.schedule import InprocGraph  # noqa: E402
+
+STAND = ROOT / "scenarios" / "stand_single_wagon.yaml"
+APPLY_S, RELEASE_S, END_S = 2.0, 62.0, 122.0
+
+
+def series(sets: list[str], every: int = 5):
+    model = build_model(load_scenario(STAND, sets))
+    g = InprocGraph(model)
+    rows = []
+    for k in range(model.timing.n_rounds):
+        st = g.round(k, model.script.at(k * model.timing.dt_ns, Command()))
+        if k % every == 0:
+            b = st.brakes[1]
+            rows.append(((k + 1) * model.timing.dt_ns * 1e-9, b.brake_pipe_pa[0], b.aux_reservoir_pa[0],
+                         b.brake_cylinder_pa[0]))
+    return np.array(rows)
+
+
+def main() -> int:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    charging = series(["duration_s=420", "commands.script=[{t_s: 0.0, handle: release}]"], every=50)
+    cases = {}
+    for label, cmd in (("50 kPa reduction", "handle: service, reduction_kpa: 50.0"),
+                       ("full service (170 kPa)", "handle: service, reduction_kpa: 170.0"),
+                       ("emergency", "handle: emergency")):
+        cases[label] = series(["brake.charged=true", f"duration_s={END_S}",
+                               f"commands.script=[{{t_s: 0.0, handle: release}}, {{t_s: {APPLY_S}, {cmd}}}, "
+                               f"{{t_s: {RELEASE_S}, handle: release}}]"])
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    ax = axes[0, 0]
+    ax.plot(charging[:, 0], charging[:, 1] / 1e3, label="brake pipe")
+    ax.plot(charging[:, 0], charging[:, 2] / 1e3, label="auxiliary reservoir")
+    ax.set_title("initial charging from empty")
+    print(f"charging: AR {charging[-1, 2] / 1e3:.1f} kPa after {charging[-1, 0]:.0f} s; reaches 590 kPa at "
+          f"{charging[np.argmax(charging[:, 2] > 590e3), 0]:.0f} s")
+    for ax, (label, d) in zip((axes[0, 1], axes[1, 0], axes[1, 1]), cases.items()):
+        ax.plot(d[:, 0], d[:, 1] / 1e3, label="brake pipe")
+        ax.plot(d[:, 0], d[:, 2] / 1e3, label="auxiliary reservoir")
+        ax.plot(d[:, 0], d[:, 3] / 1e3, label="brake cylinder", lw=2)
+        ax.set_title(f"{label} at {APPLY_S:g} s, release at {RELEASE_S:g} s")
+        before = d[d[:, 0] < RELEASE_S]
+        after = d[d[:, 0] > RELEASE_S]
+        t10 = before[np.argmax(before[:, 3] > 10e3), 0] - APPLY_S
+        print(f"{label}: BC > 10 kPa {t10:.2f} s after the command, BC {before[-1, 3] / 1e3:.1f} kPa and AR "
+              f"{before[-1, 2] / 1e3:.1f} kPa before the release, BC {after[-1, 3] / 1e3:.1f} kPa "
+              f"{after[-1, 0] - RELEASE_S:.0f} s after it")
+    for ax in axes.flat:
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("pressure, gauge [kPa]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("single C80 wagon (120-1 valve) on the stand behind a DK-2 brake valve")
+    fig.tight_layout()
+    out = ROOT / "docs" / "results" / "stand_curves.png"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=100)
+    print(f"plot: {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
