@@ -83,10 +83,13 @@ def connection_force(e, e_dot, i, slack_half, inv_gears, travel, inv_gh, gl, gu,
     same = sign == s_state[i]
     g0 = g_state[i] if same else 0.0
     d0 = d_state[i] if same else 0.0
+    # the gear's hysteresis acts up to full travel; past it the gear is solid and the lock (coupler body,
+    # stiffness k_lock) carries the extra deflection in full, outside the transition law
     beyond = max(d - travel, 0.0)
+    dc = d - beyond
     # loading (gl) and unloading (gu) curves share one uniform grid: one index for both
     n = gl.size
-    r = d * inv_gh
+    r = dc * inv_gh
     k = int(r)
     if k >= n - 1:
         lo, hi = gu[n - 1], gl[n - 1]
@@ -94,11 +97,10 @@ def connection_force(e, e_dot, i, slack_half, inv_gears, travel, inv_gh, gl, gu,
         w = r - k
         lo = gu[k] + w * (gu[k + 1] - gu[k])
         hi = gl[k] + w * (gl[k + 1] - gl[k])
-    lo += k_lock * beyond
-    hi += k_lock * beyond
-    g = min(max(g0 + k_t * (d - d0), lo), hi)
-    g_state[i], d_state[i], s_state[i] = g, d, sign
+    g = min(max(g0 + k_t * (dc - d0), lo), hi)
+    g_state[i], d_state[i], s_state[i] = g, dc, sign
     c = damp if beyond > 0.0 else 0.1 * damp
+    g += k_lock * beyond
     return sign * g + c * e_dot
 
 
