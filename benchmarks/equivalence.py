@@ -14,6 +14,7 @@ compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %).
 from __future__ import annotations
 
 import argparse
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -31,6 +32,7 @@ from ros_heavyhaul.report import build_report  # noqa: E402
 def run(case: str, out: Path, sets: list[str]) -> Path:
     if (out / "metadata.yaml").exists():
         return out
+    shutil.rmtree(out, ignore_errors=True)        # an interrupted earlier run: start it again
     cmd = [sys.executable, "-m", "ros_heavyhaul.cli", "run", str(ROOT / "scenarios" / f"{case}.yaml"), "--inproc",
            "--bag", str(out), "--quiet"]
     for s in sets:
