@@ -56,8 +56,3 @@ class Track:
         g = self.grade_at(pos) / 100.0
         table = np.column_stack((g / np.sqrt(1.0 + g * g), self.curvature_at(pos)))
         return lo, spacing_m, np.ascontiguousarray(table)
-
-    def curve_table(self) -> np.ndarray:
-        """Rows [start, transition, arc, radius] for the compiled dynamics."""
-        rows = [(c.start_m, c.transition_m, c.arc_m, c.radius_m) for c in self.curves]
-        return np.array(rows, dtype=np.float64).reshape(len(rows), 4)
