@@ -33,7 +33,7 @@ from std_msgs.msg import Header
 
 from ros_heavyhaul import codec
 from ros_heavyhaul.graph_plan import decimated_publications, expected_subscribers, plan
-from ros_heavyhaul.recording import Decimator, recording_rates
+from ros_heavyhaul.recording import run_decimator
 from ros_heavyhaul.model import Model, build_model
 
 # Reliable, keep-all: nothing the lockstep depends on may be dropped (the lockstep bounds what is in flight).
@@ -98,9 +98,7 @@ class LockstepNode(Node):
         self.physics_s = 0.0                 # time inside the physics core during the current round
         # topics only the recorder reads go out when the recorder keeps them (and at the last state)
         self.decimated = decimated_publications(model) & set(self.pubs)
-        rates, default_hz = recording_rates(model.scenario)
-        self.t_end_ns = model.timing.n_rounds * model.timing.dt_ns
-        self.dec = Decimator(model.timing.dt_ns, self.t_end_ns, rates, default_hz)
+        self.dec = run_decimator(model.scenario, model.timing.dt_ns, model.timing.n_rounds)
         self.cpu_mark = time.process_time()
         # the handshake runs before /clock moves: it needs a wall-clock (steady) timer, not sim time
         self.ready_timer = self.create_timer(0.05, self.on_ready_check, clock=STEADY_CLOCK)

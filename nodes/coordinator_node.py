@@ -18,7 +18,7 @@ from rosgraph_msgs.msg import Clock
 from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, node_args, spin_until_finished
 from ros_heavyhaul import codec
 from ros_heavyhaul.commands import Command
-from ros_heavyhaul.recording import Decimator, recording_rates
+from ros_heavyhaul.recording import run_decimator
 from ros_heavyhaul.graph_plan import COORDINATOR, expected_subscribers, lockstep_names
 from ros_heavyhaul.progress import Progress
 
@@ -40,8 +40,7 @@ class CoordinatorNode(Node):
         # /clock at the recording clock rate (recording.clock_rate_hz, 10 Hz by default), not every round: every
         # node's time source takes each /clock message (a callback per node), and the lockstep itself runs on
         # the exact times the Step ticks carry; node clocks (log stamps, tools) then move in those steps
-        rates, default_hz = recording_rates(model.scenario)
-        self.clock_dec = Decimator(model.timing.dt_ns, model.timing.n_rounds * model.timing.dt_ns, rates, default_hz)
+        self.clock_dec = run_decimator(model.scenario, model.timing.dt_ns, model.timing.n_rounds)
         self.cmd_pub = self.create_publisher(DriverCommand, "/lockstep/command", LOCKSTEP_QOS)
         self.create_subscription(StepDone, "/lockstep/done", self.on_done, LOCKSTEP_QOS)
         self.create_subscription(DriverCommand, "/driver_command", self.on_driver_command, COMMAND_QOS)

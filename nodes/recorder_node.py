@@ -21,7 +21,7 @@ from rclpy.task import Future
 
 from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args, spin_until_finished
 from ros_heavyhaul.graph_plan import RECORDER, decimated_publications, plan, recorded_topics
-from ros_heavyhaul.recording import BagWriter, Decimator, recording_rates
+from ros_heavyhaul.recording import BagWriter, run_decimator
 from ros_heavyhaul.runmeta import run_metadata
 
 _STAMP = struct.Struct("<iI")        # builtin_interfaces/Time right after the 4-byte CDR encapsulation
@@ -42,8 +42,7 @@ class RecorderNode(Node):
         self.topics = recorded_topics(model)
         self.state_topics = [t for p in plan(model) for t in p.publishes if t in self.topics]
         self.decimated = decimated_publications(model) & set(self.state_topics)
-        rates, default_hz = recording_rates(model.scenario)
-        self.dec = Decimator(tm.dt_ns, tm.n_rounds * tm.dt_ns, rates, default_hz)
+        self.dec = run_decimator(model.scenario, tm.dt_ns, tm.n_rounds)
         self.bag = BagWriter(bag_path, self.topics)
         self.latest_state = {t: -1 for t in self.state_topics}
         self.unwritten: dict[str, tuple[int, bytes]] = {}      # newest state per topic not kept by decimation

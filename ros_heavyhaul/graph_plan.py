@@ -49,8 +49,8 @@ def topics(model: Model) -> dict[str, str]:
 
 
 # Lockstep traffic the bag does not keep: one StepDone per node and round costs the recorder a callback each
-# (11 a round in the full graph) and carries nothing physical; the coordinator's per-node compute and wait
-# statistics go to coordinator.json and the run's metadata instead.
+# (11 a round in the full graph) and carries nothing physical; the coordinator's per-node statistics go to
+# the run directory's coordinator.json (and the launcher's result) instead.
 NOT_RECORDED = ("/lockstep/done",)
 
 

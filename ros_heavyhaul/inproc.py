@@ -11,7 +11,7 @@ from .commands import Command
 from .graph_plan import brake_topic, recorded_topics
 from .model import Model
 from .progress import Progress
-from .recording import BagWriter, Decimator, recording_rates, rosbags_types
+from .recording import BagWriter, Decimator, rosbags_types, run_decimator
 from .runmeta import run_metadata
 from .schedule import InprocGraph, RoundStates
 
@@ -33,9 +33,8 @@ def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False) -> dict:
     """Run the scenario in this process, recording to ``bag_path``. Returns the run summary."""
     tm = model.timing
     types = rosbags_types()
-    rates, default_hz = recording_rates(model.scenario)
     t_end = tm.n_rounds * tm.dt_ns
-    dec = Decimator(tm.dt_ns, t_end, rates, default_hz)
+    dec = run_decimator(model.scenario, tm.dt_ns, tm.n_rounds)
     wall0 = time.perf_counter()
     graph = InprocGraph(model)
     bag = BagWriter(bag_path, recorded_topics(model))
