@@ -39,11 +39,11 @@ def run(path: Path, submodels: int, sets: list[str]):
         t_ns = k * model.timing.dt_ns
         cmd = model.script.at(t_ns, Command())
         prev = g.states
-        bnds = {j: o.boundaries for j, o in prev.brakes.items()}
+        halos = {j: o.halo for j, o in prev.brakes.items()}
         brakes = {}
         for j, b in g.brakes.items():
             s0 = time.perf_counter()
-            brakes[j] = b.round(k, t_ns, cmd, bnds, prev.loco if b.needs_loco else None,
+            brakes[j] = b.round(k, t_ns, cmd, halos, prev.loco if b.needs_loco else None,
                                 prev.eot if b.needs_eot else None)
             busy[j] += time.perf_counter() - s0
         loco = g.loco.round(k, t_ns, cmd)

@@ -22,10 +22,13 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DriverCommand.msg"
   "msg/Step.msg"
   "msg/StepDone.msg"
-  "msg/BoundaryState.msg"
+  "msg/HaloState.msg"
+  "msg/BrakeCylinders.msg"
   "msg/BrakeStates.msg"
   "msg/LocoState.msg"
   "msg/EotState.msg"
+  "msg/LocoStates.msg"
+  "msg/EotStates.msg"
   "msg/TrainState.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
 from ros_heavyhaul import codec
-from ros_heavyhaul.graph_plan import brake_topic, exchange_topic
+from ros_heavyhaul.graph_plan import EOT_WINDOW, LOCO_WINDOW, brake_topic, cylinders_topic, halo_topic
 from ros_heavyhaul.schedule import BrakeStepper
 
 
@@ -12,21 +12,36 @@ class BrakeSubmodelNode(LockstepNode):
     def __init__(self, model, index: int):
         super().__init__(f"brake_{index}", model)
         self.stepper = BrakeStepper(model, index)
-        self.topic = brake_topic(index)
-        self.exchange = exchange_topic(index)
+        self.index = index
+        self.topic, self.halo, self.cylinders = brake_topic(index), halo_topic(index), cylinders_topic(index)
         self.dt_ns = model.timing.dt_ns
+        self.rows: list = []             # this window's cylinder pressures, state after state
+
+    def _outputs(self, out, t_ns: int) -> list:
+        res = [(self.topic, codec.brake_msg(TYPES, out, t_ns))] if self.topic_due(self.topic, t_ns) else []
+        if self.halo in self.pubs and out.halo is not None:
+            res.append((self.halo, codec.halo_bytes(out.halo, out.step, t_ns)))
+        self.rows.append(out.brake_cylinder_pa)
+        return res
 
     def initial(self):
-        msg = codec.brake_msg(TYPES, self.stepper.initial(), 0)
-        return [(self.topic, msg), (self.exchange, msg)]
+        out = self.stepper.initial()
+        res = self._outputs(out, 0)
+        return res + self.window_outputs(-1, 1)
 
     def compute(self, k, t_ns, cmd, inputs):
-        bnds = {j: codec.boundaries_from(inputs[exchange_topic(j)]) for j in self.stepper.neighbours}
-        loco = codec.loco_from(inputs["/loco/state"]) if "/loco/state" in inputs else None
-        eot = codec.eot_from(inputs["/eot/state"]) if "/eot/state" in inputs else None
-        out = self.physics(self.stepper.round, k, t_ns, cmd, bnds, loco, eot)
-        msg = codec.brake_msg(TYPES, out, t_ns + self.dt_ns)
-        return [(self.topic, msg), (self.exchange, msg)]
+        halos = {j: inputs[halo_topic(j)] for j in self.stepper.halo_sources}
+        loco = codec.loco_from(inputs[LOCO_WINDOW]) if LOCO_WINDOW in inputs else None
+        eot = codec.eot_from(inputs[EOT_WINDOW]) if EOT_WINDOW in inputs else None
+        out = self.physics(self.stepper.round, k, t_ns, cmd, halos, loco, eot)
+        return self._outputs(out, t_ns + self.dt_ns)
+
+    def window_outputs(self, first, rounds):
+        span = self.stepper.sub.span
+        msg = codec.cylinders_msg(TYPES, first + 1, (first + 1) * self.dt_ns, self.index,
+                                  span.wagons[0] if span.wagons else 0, self.rows)
+        self.rows = []
+        return [(self.cylinders, msg)]
 
 
 def main(argv=None) -> int:

@@ -1,8 +1,11 @@
 """rclpy plumbing shared by the nodes: QoS, message classes, the lockstep node base, process entry.
 
-A lockstep node reacts to two things: the coordinator's tick (``on_step``) and the states of the nodes it
-reads (``on_state``). It computes round k once it has the tick k and every input state k, publishes its
-state k+1 and acknowledges. Holding inputs by state index is what makes the graph deterministic.
+A lockstep node reacts to two things: the coordinator's tick (``on_step``), which grants a window of rounds,
+and the states of the nodes it reads (``on_state``). It computes round k of the window once it has every
+input state k, publishes its per-round outputs (state k+1), and after the window's last round its window
+outputs (batches) and the acknowledgement. Holding inputs by state index is what makes the graph
+deterministic. Inputs arrive one state per message (halo strips) or a window's states per message
+(``/loco/window``, ``/eot/window``, ``.../cylinders``); the inbox holds them state by state.
 """
 
 from __future__ import annotations
@@ -47,7 +50,8 @@ READY = 2 ** 64 - 1
 STEADY_CLOCK = RosClock(clock_type=ClockType.STEADY_TIME)        # StepDone.step of the one-off "all my endpoints matched" message
 
 TYPES: dict[str, Any] = {name: getattr(hmsg, name) for name in (
-    "DriverCommand", "Step", "StepDone", "BoundaryState", "BrakeStates", "LocoState", "EotState", "TrainState")}
+    "DriverCommand", "Step", "StepDone", "HaloState", "BrakeStates", "BrakeCylinders", "LocoState", "EotState",
+    "LocoStates", "EotStates", "TrainState")}
 _TYPECODES = {"f64": "d", "i64": "q", "u16": "H", "u8": "B"}
 TYPES.update(Header=Header, Time=Time, Clock=Clock,
              _array=lambda kind, a: array.array(_TYPECODES[kind], a.tobytes()))
@@ -89,9 +93,13 @@ class LockstepNode(Node):
         all_pubs = {t: ty for d in types.values() for t, ty in d.items()}
         for topic in me.inputs:
             self.create_subscription(msg_class(all_pubs[topic]), topic,
-                                     lambda m, topic=topic: self.on_state(topic, m), LOCKSTEP_QOS)
+                                     lambda m, topic=topic: self.on_state(topic, m), LOCKSTEP_QOS,
+                                     raw=topic.endswith("/halo"))
         self.inbox: dict[tuple[str, int], Any] = {}
         self.tick: Any = None
+        self.next_k = 0
+        self.cmd = None
+        self.window_compute_s = self.window_publish_s = 0.0
         self.tick_wall = 0.0
         self.published_initial = False
         self.finished = Future()
@@ -121,7 +129,10 @@ class LockstepNode(Node):
             self.finished.set_result(True)
             return
         self.tick = msg
+        self.next_k = int(msg.step)
+        self.cmd = codec.command_from(msg.command)
         self.tick_wall = time.perf_counter()
+        self.window_compute_s = self.window_publish_s = self.physics_s = 0.0
         if msg.step == 0 and not self.published_initial:
             self.published_initial = True
             for topic, out in self.initial():
@@ -129,33 +140,57 @@ class LockstepNode(Node):
         self.try_compute()
 
     def on_state(self, topic: str, msg) -> None:
-        self.inbox[(topic, int(msg.step))] = msg
+        if topic.endswith("/window"):
+            for st in msg.states:
+                self.inbox[(topic, int(st.step))] = st
+        elif topic.endswith("/cylinders"):
+            for s, row in codec.cylinders_from(msg):
+                self.inbox[(topic, s)] = row
+        elif topic.endswith("/halo"):                 # raw bytes (see codec.halo_bytes)
+            s, strip = codec.halo_from_bytes(msg)
+            self.inbox[(topic, s)] = strip
+        else:
+            self.inbox[(topic, int(msg.step))] = msg
         self.try_compute()
 
     def try_compute(self) -> None:
         tick = self.tick
         if tick is None:
             return
-        k = int(tick.step)
-        if any((t, k) not in self.inbox for t in self.plan.inputs):
-            return
+        last = int(tick.step) + int(tick.rounds) - 1
+        while self.next_k <= last:
+            k = self.next_k
+            if any((t, k) not in self.inbox for t in self.plan.inputs):
+                return
+            inputs = {t: self.inbox.pop((t, k)) for t in self.plan.inputs}
+            t_ns = int(tick.t_ns) + (k - int(tick.step)) * int(tick.dt_ns)
+            t0 = time.perf_counter()
+            outputs = self.compute(k, t_ns, self.cmd, inputs)
+            t1 = time.perf_counter()
+            t_end = t_ns + int(tick.dt_ns)
+            for topic, out in outputs:
+                if self.topic_due(topic, t_end):
+                    self.pubs[topic].publish(out)
+            self.window_compute_s += t1 - t0
+            self.window_publish_s += time.perf_counter() - t1
+            self.next_k = k + 1
         self.tick = None
-        inputs = {t: self.inbox.pop((t, k)) for t in self.plan.inputs}
-        for key in [key for key in self.inbox if key[1] < k]:
-            del self.inbox[key]
-        self.physics_s = 0.0
-        t0 = time.perf_counter()
-        outputs = self.compute(k, int(tick.t_ns), codec.command_from(tick.command), inputs)
         t1 = time.perf_counter()
-        t_end = int(tick.t_ns) + int(tick.dt_ns)
-        for topic, out in outputs:
-            if topic not in self.decimated or self.dec.keep(topic, t_end):
-                self.pubs[topic].publish(out)
+        for topic, out in self.window_outputs(int(tick.step), int(tick.rounds)):
+            self.pubs[topic].publish(out)
         t2 = time.perf_counter()
+        self.window_publish_s += t2 - t1
         cpu = time.process_time()
-        self.done_pub.publish(codec.done_msg(TYPES, k, t_end, self.get_name(), t1 - t0, t0 - self.tick_wall,
-                                             self.physics_s, t2 - t1, cpu - self.cpu_mark))
+        t_end = int(tick.t_ns) + int(tick.rounds) * int(tick.dt_ns)
+        busy = self.window_compute_s + self.window_publish_s
+        self.done_pub.publish(codec.done_msg(TYPES, last, t_end, self.get_name(), self.window_compute_s,
+                                             t2 - self.tick_wall - busy, self.physics_s, self.window_publish_s,
+                                             cpu - self.cpu_mark))
         self.cpu_mark = cpu
+
+    def topic_due(self, topic: str, t_ns: int) -> bool:
+        """Whether an output of ``topic`` stamped ``t_ns`` goes out (decimated topics: only the kept states)."""
+        return topic not in self.decimated or self.dec.keep(topic, t_ns)
 
     def physics(self, fn, *args):
         """Call into the physics core, timing it (StepDone.physics_s)."""
@@ -166,10 +201,16 @@ class LockstepNode(Node):
 
     # ------------------------------------------------------------------ to implement
     def initial(self) -> list[tuple[str, Any]]:
+        """Every output message of state 0 (per-round topics and one-state window batches)."""
         raise NotImplementedError
 
     def compute(self, k: int, t_ns: int, cmd, inputs: dict[str, Any]) -> list[tuple[str, Any]]:
+        """Round k: its per-round outputs (state k+1)."""
         raise NotImplementedError
+
+    def window_outputs(self, first: int, rounds: int) -> list[tuple[str, Any]]:
+        """After rounds first..first+rounds-1: the window's batches (states first+1..first+rounds)."""
+        return []
 
 
 def _terminate(signum, frame):

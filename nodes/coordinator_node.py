@@ -1,5 +1,8 @@
-"""Clock / lockstep coordinator: waits until every node is matched, then ticks the rounds, publishes
-/clock, applies scripted and user driver commands, and fails the run naming any node that stops answering."""
+"""Clock / lockstep coordinator: waits until every node is matched, then grants the rounds window by window
+(``schedule.window_rounds`` at a time, aligned to multiples of it; a window never spans a change of the
+scripted command, so every round runs the command the in-process run gives it), publishes /clock, applies
+scripted and user driver commands (a user's at the next window), and fails the run naming any node that
+stops answering."""
 
 from __future__ import annotations
 
@@ -46,7 +49,11 @@ class CoordinatorNode(Node):
         self.create_subscription(DriverCommand, "/driver_command", self.on_driver_command, COMMAND_QOS)
         self.ready: set[str] = set()
         self.done: set[str] = set()
-        self.k = -1
+        self.k = -1                      # first round of the current window
+        self.k_next = 0                  # first round of the next window
+        self.window = max(1, int(model.scenario["schedule"].get("window_rounds", 1)))
+        # rounds at which the scripted command changes (round k runs the command in force at t_k)
+        self.change_rounds = sorted({-(-t // self.dt_ns) for t, _ in model.script.entries})
         self.user_cmd: Command | None = None
         self.in_force: Command | None = None
         self.last_scripted: Command | None = None
@@ -76,7 +83,7 @@ class CoordinatorNode(Node):
         if msg.step == READY:
             self.ready.add(msg.node)
             return
-        if self.phase == "running" and int(msg.step) == self.k and msg.node in self.compute_s:
+        if self.phase == "running" and int(msg.step) == self.k_next - 1 and msg.node in self.compute_s:
             self.done.add(msg.node)
             self.compute_s[msg.node] += msg.compute_s
             self.wait_s[msg.node] += msg.wait_s
@@ -84,21 +91,31 @@ class CoordinatorNode(Node):
             self.publish_s[msg.node] += msg.publish_s
             self.cpu_s[msg.node] += msg.cpu_s
             if len(self.done) == len(self.names):
-                self.next_round()
+                self.next_window()
 
     # ------------------------------------------------------------------ rounds
     def start_rounds(self) -> None:
         self.phase = "running"
         self.cpu0 = time.process_time()
         self.run_wall0 = time.perf_counter()
-        self.next_round()
+        self.next_window()
 
-    def next_round(self) -> None:
-        self.k += 1
+    def window_end(self, k: int) -> int:
+        """One past the last round of the window starting at round k."""
+        end = min((k // self.window + 1) * self.window, self.n_rounds)
+        for c in self.change_rounds:
+            if k < c < end:
+                return c
+        return end
+
+    def next_window(self) -> None:
+        self.k = self.k_next
         self.done.clear()
         if self.k >= self.n_rounds:
+            self.k_next = self.k
             self.finish("completed")
             return
+        self.k_next = self.window_end(self.k)
         t_ns = self.k * self.dt_ns
         scripted = self.model.script.at(t_ns, Command())
         if scripted != self.last_scripted:
@@ -111,7 +128,8 @@ class CoordinatorNode(Node):
         if self.clock_dec.keep("/clock", t_ns):
             self.clock_pub.publish(Clock(clock=codec.header(TYPES, t_ns).stamp))
         self.round_wall = time.perf_counter()
-        self.step_pub.publish(codec.step_msg(TYPES, self.k, t_ns, self.dt_ns, self.in_force))
+        self.step_pub.publish(codec.step_msg(TYPES, self.k, t_ns, self.dt_ns, self.in_force,
+                                             rounds=self.k_next - self.k))
         self.progress.update(t_ns)
 
     def on_watchdog(self) -> None:
@@ -132,7 +150,7 @@ class CoordinatorNode(Node):
                             f"{', '.join(missing) or 'recorder/coordinator endpoints'}")
         elif self.phase == "running" and now - self.round_wall > self.node_timeout_s:
             missing = sorted(set(self.names) - self.done)
-            self.finish(f"failed: node {', '.join(missing)} did not answer round {self.k} "
+            self.finish(f"failed: node {', '.join(missing)} did not answer rounds {self.k}..{self.k_next - 1} "
                         f"(t = {self.k * self.dt_ns * 1e-9:.3f} s) within {self.node_timeout_s:g} s")
         elif self.phase == "stopping":
             if self.step_pub.get_subscription_count() == 0 or now - self.phase_wall > 10.0:
@@ -145,7 +163,7 @@ class CoordinatorNode(Node):
             return
         self.progress.done()
         self.status = status
-        completed = max(self.k, 0)          # rounds 0..k-1 are complete
+        completed = max(self.k, 0)          # rounds 0..k-1 are complete (the current window's are not)
         wall = time.perf_counter() - self.run_wall0 if self.run_wall0 else 0.0
         t_ns = completed * self.dt_ns
         self.step_pub.publish(codec.step_msg(TYPES, completed, t_ns, self.dt_ns, self.in_force or Command(),

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
 from ros_heavyhaul import codec
-from ros_heavyhaul.graph_plan import exchange_topic
+from ros_heavyhaul.graph_plan import LOCO_WINDOW, cylinders_topic
 from ros_heavyhaul.schedule import DynamicsStepper
 
 
@@ -21,9 +19,10 @@ class DynamicsNode(LockstepNode):
         return [("/train/state", codec.train_msg(TYPES, self.stepper.initial(), 0))]
 
     def compute(self, k, t_ns, cmd, inputs):
-        bc = {j: np.asarray(inputs[exchange_topic(j)].brake_cylinder_pa) for j in range(1, self.n_sub + 1)}
-        out = self.physics(self.stepper.round, k, t_ns, bc, codec.loco_from(inputs["/loco/state"]))
-        return [("/train/state", codec.train_msg(TYPES, out, t_ns + self.dt_ns))]
+        t_end = t_ns + self.dt_ns
+        bc = {j: inputs[cylinders_topic(j)] for j in range(1, self.n_sub + 1)}
+        out = self.physics(self.stepper.round, k, t_ns, bc, codec.loco_from(inputs[LOCO_WINDOW]))
+        return [("/train/state", codec.train_msg(TYPES, out, t_end))] if self.topic_due("/train/state", t_end) else []
 
 
 def main(argv=None) -> int:

@@ -1,9 +1,11 @@
-"""EOT node: the controllable end-of-train exhaust and the tail charging device."""
+"""EOT node: the controllable end-of-train exhaust and the tail charging device.
+It reads only the commands, so it computes a whole window at the tick and sends it as one EotStates."""
 
 from __future__ import annotations
 
 from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
 from ros_heavyhaul import codec
+from ros_heavyhaul.graph_plan import EOT_WINDOW
 from ros_heavyhaul.schedule import EotStepper
 
 
@@ -12,13 +14,23 @@ class EotNode(LockstepNode):
         super().__init__("eot", model)
         self.stepper = EotStepper(model)
         self.dt_ns = model.timing.dt_ns
+        self.states: list = []
+
+    def _outputs(self, out, step: int, t_ns: int) -> list:
+        msg = codec.eot_msg(TYPES, out, step, t_ns)
+        self.states.append(msg)
+        return [("/eot/state", msg)]
 
     def initial(self):
-        return [("/eot/state", codec.eot_msg(TYPES, self.stepper.initial(), 0, 0))]
+        return self._outputs(self.stepper.initial(), 0, 0) + self.window_outputs(-1, 1)
 
     def compute(self, k, t_ns, cmd, inputs):
-        out = self.physics(self.stepper.round, k, t_ns, cmd)
-        return [("/eot/state", codec.eot_msg(TYPES, out, k + 1, t_ns + self.dt_ns))]
+        return self._outputs(self.physics(self.stepper.round, k, t_ns, cmd), k + 1, t_ns + self.dt_ns)
+
+    def window_outputs(self, first, rounds):
+        msg = codec.window_msg(TYPES, "EotStates", self.states, (first + 1) * self.dt_ns)
+        self.states = []
+        return [(EOT_WINDOW, msg)]
 
 
 def main(argv=None) -> int:

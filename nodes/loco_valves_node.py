@@ -1,9 +1,11 @@
-"""Locomotive brake valve node: DK-2 handle, equalizing reservoirs, remote radio lag, traction demands."""
+"""Locomotive brake valve node: DK-2 handle, equalizing reservoirs, remote radio lag, traction demands.
+It reads only the commands, so it computes a whole window at the tick and sends it as one LocoStates."""
 
 from __future__ import annotations
 
 from nodes.common import TYPES, LockstepNode, load_model, node_args, run_node
 from ros_heavyhaul import codec
+from ros_heavyhaul.graph_plan import LOCO_WINDOW
 from ros_heavyhaul.schedule import LocoStepper
 
 
@@ -12,13 +14,23 @@ class LocoValvesNode(LockstepNode):
         super().__init__("loco_valves", model)
         self.stepper = LocoStepper(model)
         self.dt_ns = model.timing.dt_ns
+        self.states: list = []
+
+    def _outputs(self, out, step: int, t_ns: int) -> list:
+        msg = codec.loco_msg(TYPES, out, step, t_ns)
+        self.states.append(msg)
+        return [("/loco/state", msg)]
 
     def initial(self):
-        return [("/loco/state", codec.loco_msg(TYPES, self.stepper.initial(), 0, 0))]
+        return self._outputs(self.stepper.initial(), 0, 0) + self.window_outputs(-1, 1)
 
     def compute(self, k, t_ns, cmd, inputs):
-        out = self.physics(self.stepper.round, k, t_ns, cmd)
-        return [("/loco/state", codec.loco_msg(TYPES, out, k + 1, t_ns + self.dt_ns))]
+        return self._outputs(self.physics(self.stepper.round, k, t_ns, cmd), k + 1, t_ns + self.dt_ns)
+
+    def window_outputs(self, first, rounds):
+        msg = codec.window_msg(TYPES, "LocoStates", self.states, (first + 1) * self.dt_ns)
+        self.states = []
+        return [(LOCO_WINDOW, msg)]
 
 
 def main(argv=None) -> int:

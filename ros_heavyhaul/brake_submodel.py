@@ -1,8 +1,16 @@
 """One brake sub-model: a contiguous piece of the brake pipe with its wagons' control valves and the ports
 (locomotive relay valves, EOT exhaust, tail charger) that fall inside it.
 
-One round advances the sub-model by ``n_substeps`` integration steps with its inputs (the neighbours'
-boundary cells, the port openings) held at their values from the end of the previous round.
+Coupling (the halo, an overlapping split): besides its own cells the sub-model carries a copy of the
+``halo`` cells next to each of its ends that belong to its neighbours, with the control valves and ports
+on them. At the start of a round the copy is overwritten with the owners' states at that instant (their
+``HaloStrip``), then the whole extended segment is integrated over the round with closed outer ends.
+The scheme's stencil reaches 2 cells per Runge-Kutta stage, so in ``n_substeps`` Heun steps nothing
+travels more than 4 n_substeps cells: with a halo that wide the own cells never feel the outer ends,
+and every own cell, valve and port is integrated with exactly the operations and inputs of the unsplit
+pipe. The split model then equals the unsplit one to the last bit, at any communication step, and air
+mass is conserved across interfaces exactly (both sides compute the same interface face flux). The
+price is the halo's extra integration work (``halo_cells``).
 """
 
 from __future__ import annotations
@@ -15,20 +23,52 @@ from .commands import Command, Handle
 from . import kern_brake
 from .control_valve import ControlValves
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, BrakeSystemParams, area_of
-from .pipe import GhostState, PipeSegment
+from .pipe import PipeSegment
 from .train import Consist, PipeLayout, SubmodelSpan
 
 
+def halo_cells(order: int, n_substeps: int) -> int:
+    """How far (cells) a round of ``n_substeps`` steps reaches: 2 cells per stage (MUSCL slope + face flux),
+    2 stages per Heun step; 1 cell per first-order Euler step."""
+    return n_substeps * (4 if order >= 2 else 1)
+
+
+def reach_cells(spans: list[SubmodelSpan], index: int, halo: int, n_cells: int) -> tuple[int, int]:
+    """Train-wide cells sub-model ``index`` integrates: its own and ``halo`` more on each side."""
+    s = spans[index - 1]
+    h = halo if len(spans) > 1 else 0
+    return max(0, s.cell_start - h), min(n_cells, s.cell_stop + h)
+
+
+def halo_sources(spans: list[SubmodelSpan], index: int, halo: int, n_cells: int) -> list[int]:
+    """The sub-models whose cells the halo of sub-model ``index`` covers (whose HaloStrips it reads)."""
+    e0, e1 = reach_cells(spans, index, halo, n_cells)
+    me = spans[index - 1]
+    return [s.index for s in spans if s.index != index and
+            (max(s.cell_start, e0) < min(s.cell_stop, me.cell_start) or
+             max(s.cell_start, me.cell_stop) < min(s.cell_stop, e1))]
+
+
 @dataclass
-class Boundary:
-    interface: int                 # between sub-model i and i+1
-    pressure_pa: float             # absolute
-    temperature_k: float
-    velocity_m_s: float
-    mass_flux_kg: float            # towards the rear, over the round
-    pressure2_pa: float = 0.0      # the second cell from the interface (absolute), for the ghost's slope
-    temperature2_k: float = 0.0
-    velocity2_m_s: float = 0.0
+class HaloStrip:
+    """A sub-model's own state in the cells its neighbours mirror, at the end of a round: pipe cells in
+    ``cell_start[i]..cell_stop[i]-1`` (0-based, train-wide; conserved variables concatenated over the
+    ranges) and the control valves whose tees lie there (``wagon``: 0-based train-wide wagon index)."""
+
+    submodel: int
+    cell_start: np.ndarray          # int64
+    cell_stop: np.ndarray           # int64
+    mass_kg: np.ndarray
+    momentum: np.ndarray            # rho u [kg/(m^2 s)]
+    energy_j: np.ndarray
+    wagon: np.ndarray               # int64
+    piston_m: np.ndarray
+    slide_m: np.ndarray
+    bc_stroke_m: np.ndarray
+    emergency: np.ndarray           # uint8 (1 = tripped)
+    chamber_mass_kg: np.ndarray     # (5, n) flattened, rows kern_valve.AR, ARR, QS, EC, BC
+    chamber_energy_j: np.ndarray
+    chamber_volume_m3: np.ndarray
 
 
 @dataclass
@@ -62,7 +102,7 @@ class BrakeOutput:
     brake_cylinder_max_pa: np.ndarray     # gauge
     brake_start_ns: np.ndarray
     release_start_ns: np.ndarray
-    boundaries: list[Boundary] = field(default_factory=list)   # front interface first
+    halo: HaloStrip | None = None                              # what the neighbours mirror
     port_vehicle: list[int] = field(default_factory=list)      # 1-based
     port_pressure_pa: np.ndarray = field(default_factory=lambda: np.zeros(0))   # absolute
     port_temperature_k: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -71,35 +111,49 @@ class BrakeOutput:
 
 
 class BrakeSubmodel:
-    def __init__(self, consist: Consist, layout: PipeLayout, span: SubmodelSpan, n_spans: int,
-                 params: BrakeSystemParams, *, set_pressure_pa: float, threshold_pa: float, charged: bool = True):
+    def __init__(self, consist: Consist, layout: PipeLayout, spans: list[SubmodelSpan], index: int,
+                 params: BrakeSystemParams, *, halo: int, set_pressure_pa: float, threshold_pa: float,
+                 charged: bool = True):
+        span = spans[index - 1]
         self.span = span
-        self.n_spans = n_spans
+        self.n_spans = len(spans)
         self.params = params
         self.threshold_pa = threshold_pa
+        self.halo = halo if len(spans) > 1 else 0
         c0, c1 = span.cell_start, span.cell_stop
+        e0, e1 = reach_cells(spans, index, halo, layout.n_cells)
+        self.cells = (e0, e1)                      # train-wide cells integrated here (own + halo)
         pp = params.pipe
-        wagon_v = [v for v in span.vehicles if consist.types[v].has_control_valve]
-        self.tee_local = np.array([layout.tee_cell[v] - c0 for v in wagon_v], dtype=np.int64)
-        side = np.zeros(c1 - c0)
+        wagon_tee = layout.tee_cell[list(consist.wagon_vehicles)]
+        ext = np.flatnonzero((wagon_tee >= e0) & (wagon_tee < e1))
+        own = np.flatnonzero((wagon_tee[ext] >= c0) & (wagon_tee[ext] < c1))
+        self.wagon_global = ext                    # 0-based train-wide wagon index of each valve here
+        self.w_own = (int(own[0]), int(own[-1]) + 1) if own.size else (0, 0)
+        self.tee_local = np.ascontiguousarray(wagon_tee[ext] - e0, dtype=np.int64)
+        side = np.zeros(e1 - e0)
         side[self.tee_local] += area_of(pp.branch_diameter_m) * pp.branch_length_m
         p0 = (set_pressure_pa if charged else 0.0) + ATMOSPHERE_ABS_PA
-        self.pipe = PipeSegment(layout.dx_m[c0:c1], pp.inner_diameter_m, side, p0, AMBIENT_K,
+        self.pipe = PipeSegment(layout.dx_m[e0:e1], pp.inner_diameter_m, side, p0, AMBIENT_K,
                                 wall_k=AMBIENT_K, h_min_w_m2k=pp.heat_transfer_min_w_m2k, order=pp.order)
-        self.valves = ControlValves(len(wagon_v), params.valve, params.orifice, bp_abs_pa=p0, charged=charged)
+        self.pipe.owned = (c0 - e0, c1 - e0)
+        self.valves = ControlValves(ext.size, params.valve, params.orifice, bp_abs_pa=p0, charged=charged)
+        self.valves.owned = self.w_own
         # ports: locomotive relay valves at their tee cell, EOT/charger at the last cell of the train
         self.port_vehicle: list[int] = []
         self.port_cell: list[int] = []
-        for v in span.vehicles:
-            if consist.types[v].kind == "locomotive":
+        self.port_owned: list[bool] = []
+        for v in range(consist.n_vehicles):
+            if consist.types[v].kind == "locomotive" and e0 <= layout.tee_cell[v] < e1:
                 self.port_vehicle.append(v + 1)
-                self.port_cell.append(int(layout.tee_cell[v]) - c0)
+                self.port_cell.append(int(layout.tee_cell[v]) - e0)
+                self.port_owned.append(v in span.vehicles)
         last = consist.n_vehicles - 1
-        if consist.eot and last in span.vehicles:
+        if consist.eot and e1 == layout.n_cells:
             self.port_vehicle.append(last + 1)
-            self.port_cell.append(c1 - c0 - 1)
+            self.port_cell.append(e1 - e0 - 1)
+            self.port_owned.append(last in span.vehicles)
         self.relays: dict[int, list[RelayValve]] = {v: [] for v in self.port_vehicle}
-        n = len(wagon_v)
+        n = ext.size
         self.bc_max_pa = np.zeros(n)
         self.brake_start_ns = np.full(n, -1, dtype=np.int64)
         self.release_start_ns = np.full(n, -1, dtype=np.int64)
@@ -107,39 +161,57 @@ class BrakeSubmodel:
         self.release_ns: int | None = None
         self.bc_at_release_pa = np.zeros(n)
         self.port_mass_out_kg = 0.0
-        # own mass flux through each interface face during the last round, towards the rear [kg]
-        self.last_front_flux_kg = 0.0
-        self.last_rear_flux_kg = 0.0
+        # the own cells the neighbours mirror: within `halo` of an end that has a neighbour
+        ranges = []
+        if index > 1:
+            ranges.append([c0, min(c1, c0 + self.halo)])
+        if index < len(spans):
+            ranges.append([max(c0, c1 - self.halo), c1])
+        if len(ranges) == 2 and ranges[0][1] >= ranges[1][0]:
+            ranges = [[c0, c1]]
+        self.strip_ranges = np.array(ranges, dtype=np.int64).reshape(-1, 2)
+        strip_cells = np.concatenate([np.arange(a, b) for a, b in ranges]) if ranges else np.zeros(0, np.int64)
+        self.strip_cells_local = strip_cells - e0
+        self.strip_valves = np.flatnonzero(np.isin(self.tee_local + e0, strip_cells))
+        self.strip_valves = self.strip_valves[(self.strip_valves >= self.w_own[0]) & (self.strip_valves < self.w_own[1])]
+        self.halo_sources = halo_sources(spans, index, halo, layout.n_cells)
+        self._halo_maps: dict[int, tuple[np.ndarray, ...]] = {}
 
     # ------------------------------------------------------------------ inputs
-    def reconcile(self, front_neighbour_flux_kg: float | None, rear_neighbour_flux_kg: float | None) -> None:
-        """Exact mass conservation across the interfaces: both sides of an interface computed last round's
-        face flux from their own (lagged) ghost data, so the two estimates differ slightly. Each side now
-        moves its boundary cell to the mean of the two (the neighbour's estimate came in its BoundaryState),
-        so what one sub-model sent is exactly what the other received, one round late. The cell keeps its
-        temperature and velocity; the face ledgers take the correction, so each sub-model's held + out
-        balance stays exact and the interface terms of two neighbours cancel."""
-        pipe = self.pipe
-        if front_neighbour_flux_kg is not None:
-            mean = 0.5 * (self.last_front_flux_kg + front_neighbour_flux_kg)
-            self._add_mass(0, mean - self.last_front_flux_kg)         # received `own`, should have received `mean`
-            pipe.front_mass_out_kg -= mean - self.last_front_flux_kg
-        if rear_neighbour_flux_kg is not None:
-            mean = 0.5 * (self.last_rear_flux_kg + rear_neighbour_flux_kg)
-            self._add_mass(pipe.n - 1, self.last_rear_flux_kg - mean)  # sent `own`, should have sent `mean`
-            pipe.rear_mass_out_kg += mean - self.last_rear_flux_kg
+    def apply_halo(self, strip: HaloStrip) -> None:
+        """Overwrite the halo's copy of ``strip.submodel``'s cells and valves with its state."""
+        maps = self._halo_maps.get(strip.submodel)
+        if maps is None:
+            maps = self._halo_maps[strip.submodel] = self._halo_map(strip)
+        src_c, dst_c, src_w, dst_w = maps
+        pipe, va = self.pipe, self.valves
+        pipe.mass_kg[dst_c] = strip.mass_kg[src_c]
+        pipe.momentum[dst_c] = strip.momentum[src_c]
+        pipe.energy_j[dst_c] = strip.energy_j[src_c]
+        va.x_m[dst_w] = strip.piston_m[src_w]
+        va.slide_m[dst_w] = strip.slide_m[src_w]
+        va.bc_stroke_m[dst_w] = strip.bc_stroke_m[src_w]
+        va.emergency[dst_w] = strip.emergency[src_w]
+        nw = strip.wagon.size
+        for arr_, flat in ((va.cm, strip.chamber_mass_kg), (va.ce, strip.chamber_energy_j),
+                           (va.cv, strip.chamber_volume_m3)):
+            arr_[:, dst_w] = flat.reshape(5, nw)[:, src_w]
 
-    def _add_mass(self, cell: int, dm_kg: float) -> None:
-        pipe = self.pipe
-        scale = 1.0 + dm_kg / pipe.mass_kg[cell]
-        pipe.mass_kg[cell] *= scale
-        pipe.momentum[cell] *= scale
-        pipe.energy_j[cell] *= scale
-    def set_ghosts(self, front: GhostState | None, rear: GhostState | None) -> None:
-        self.pipe.front, self.pipe.rear = front, rear
+    def _halo_map(self, strip: HaloStrip) -> tuple[np.ndarray, ...]:
+        e0, e1 = self.cells
+        c0, c1 = self.span.cell_start, self.span.cell_stop
+        g = np.concatenate([np.arange(a, b) for a, b in zip(strip.cell_start, strip.cell_stop)])
+        use = (g >= e0) & (g < e1) & ~((g >= c0) & (g < c1))
+        where = {int(w): i for i, w in enumerate(self.wagon_global)}
+        own_lo, own_hi = self.w_own
+        pairs = [(i, where[int(w)]) for i, w in enumerate(strip.wagon)
+                 if int(w) in where and not own_lo <= where[int(w)] < own_hi]
+        src_w = np.array([a for a, _ in pairs], dtype=np.int64)
+        dst_w = np.array([b for _, b in pairs], dtype=np.int64)
+        return np.flatnonzero(use), g[use] - e0, src_w, dst_w
 
     def set_relays(self, vehicle: int, relays: list[RelayValve]) -> None:
-        """The valves acting at the port of ``vehicle`` (1-based) this round; ignored if not held here."""
+        """The valves acting at the port of ``vehicle`` (1-based) this round; ignored if not in reach."""
         if vehicle in self.relays:
             self.relays[vehicle] = list(relays)
 
@@ -154,9 +226,9 @@ class BrakeSubmodel:
     # ------------------------------------------------------------------ stepping
     def relay_table(self) -> np.ndarray:
         rows = [(c, r.target_gauge_pa, r.supply_pressure_pa, r.supply_temperature_k, r.charge_area_m2,
-                 r.exhaust_area_m2, r.vent_area_m2, r.deadband_pa, r.full_open_pa - r.deadband_pa)
-                for v, c in zip(self.port_vehicle, self.port_cell) for r in self.relays[v]]
-        return np.array(rows, dtype=np.float64).reshape(len(rows), 9)
+                 r.exhaust_area_m2, r.vent_area_m2, r.deadband_pa, r.full_open_pa - r.deadband_pa, float(own))
+                for v, c, own in zip(self.port_vehicle, self.port_cell, self.port_owned) for r in self.relays[v]]
+        return np.array(rows, dtype=np.float64).reshape(len(rows), 10)
 
     def advance_round(self, step: int, t_ns: int, dt_ns: int, n_substeps: int, command: Command) -> BrakeOutput:
         self._note_command(t_ns, command)
@@ -172,30 +244,35 @@ class BrakeSubmodel:
         self.port_mass_out_kg += acc[1]
         pipe.front_mass_out_kg += acc[2]
         pipe.rear_mass_out_kg += acc[3]
-        self.last_front_flux_kg, self.last_rear_flux_kg = -acc[2], acc[3]
-        return self.output(step, acc[2], acc[3])
+        return self.output(step)
 
     # ------------------------------------------------------------------ outputs
-    def output(self, step: int, front_out_kg: float = 0.0, rear_out_kg: float = 0.0) -> BrakeOutput:
+    def halo_strip(self) -> HaloStrip | None:
+        if not self.strip_ranges.size:
+            return None
+        c, w = self.strip_cells_local, self.strip_valves
+        va, pipe = self.valves, self.pipe
+        return HaloStrip(
+            submodel=self.span.index, cell_start=self.strip_ranges[:, 0].copy(),
+            cell_stop=self.strip_ranges[:, 1].copy(), mass_kg=pipe.mass_kg[c], momentum=pipe.momentum[c],
+            energy_j=pipe.energy_j[c], wagon=self.wagon_global[w], piston_m=va.x_m[w], slide_m=va.slide_m[w],
+            bc_stroke_m=va.bc_stroke_m[w], emergency=va.emergency[w].astype(np.uint8),
+            chamber_mass_kg=va.cm[:, w].ravel(), chamber_energy_j=va.ce[:, w].ravel(),
+            chamber_volume_m3=va.cv[:, w].ravel())
+
+    def output(self, step: int) -> BrakeOutput:
         rho, u, p, t = self.pipe.primitives()
         atm = ATMOSPHERE_ABS_PA
-        boundaries = []
-        if self.span.index > 1:
-            k = min(1, p.size - 1)
-            boundaries.append(Boundary(self.span.index - 1, float(p[0]), float(t[0]), float(u[0]), -front_out_kg,
-                                       float(p[k]), float(t[k]), float(u[k])))
-        if self.span.index < self.n_spans:
-            k = max(p.size - 2, 0)
-            boundaries.append(Boundary(self.span.index, float(p[-1]), float(t[-1]), float(u[-1]), rear_out_kg,
-                                       float(p[k]), float(t[k]), float(u[k])))
-        cells = np.array(self.port_cell, dtype=int)
+        w = slice(*self.w_own)
+        own_ports = [i for i, o in enumerate(self.port_owned) if o]
+        cells = np.array([self.port_cell[i] for i in own_ports], dtype=int)
         return BrakeOutput(
             step=step, submodel=self.span.index,
             first_wagon=self.span.wagons[0] if self.span.wagons else 0,
-            brake_pipe_pa=p[self.tee_local] - atm, aux_reservoir_pa=self.valves.ar_gauge_pa,
-            brake_cylinder_pa=self.valves.bc_gauge_pa, brake_cylinder_max_pa=self.bc_max_pa.copy(),
-            brake_start_ns=self.brake_start_ns.copy(), release_start_ns=self.release_start_ns.copy(),
-            boundaries=boundaries, port_vehicle=list(self.port_vehicle),
+            brake_pipe_pa=p[self.tee_local[w]] - atm, aux_reservoir_pa=self.valves.ar_gauge_pa[w],
+            brake_cylinder_pa=self.valves.bc_gauge_pa[w], brake_cylinder_max_pa=self.bc_max_pa[w].copy(),
+            brake_start_ns=self.brake_start_ns[w].copy(), release_start_ns=self.release_start_ns[w].copy(),
+            halo=self.halo_strip(), port_vehicle=[self.port_vehicle[i] for i in own_ports],
             port_pressure_pa=p[cells] if cells.size else np.zeros(0),
             port_temperature_k=t[cells] if cells.size else np.zeros(0),
             air_mass_kg=self.pipe.total_mass_kg() + self.valves.air_mass_kg(),

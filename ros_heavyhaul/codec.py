@@ -12,7 +12,8 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .brake_submodel import Boundary, BrakeOutput, RelayValve
+from . import cdr
+from .brake_submodel import BrakeOutput, HaloStrip, RelayValve
 from .commands import Command, Handle
 from .dynamics import TrainOutput
 from .eot import EotOutput
@@ -59,8 +60,8 @@ def command_from(msg: Any) -> Command:
 
 
 def step_msg(types: Types, step: int, t_ns: int, dt_ns: int, cmd: Command, stop: bool = False,
-             status: str = "") -> Any:
-    return types["Step"](header=header(types, t_ns), step=step, t_ns=t_ns, dt_ns=dt_ns,
+             status: str = "", rounds: int = 1) -> Any:
+    return types["Step"](header=header(types, t_ns), step=step, rounds=0 if stop else rounds, t_ns=t_ns, dt_ns=dt_ns,
                          command=command_msg(types, cmd, t_ns), stop=stop, status=status)
 
 
@@ -72,24 +73,51 @@ def done_msg(types: Types, step: int, t_ns: int, node: str, compute_s: float, wa
 
 # ---------------------------------------------------------------- brake
 def brake_msg(types: Types, out: BrakeOutput, t_ns: int) -> Any:
-    bnds = [types["BoundaryState"](interface=b.interface, pressure_pa=b.pressure_pa, temperature_k=b.temperature_k,
-                                   velocity_m_s=b.velocity_m_s, mass_flux_kg=b.mass_flux_kg,
-                                   pressure2_pa=b.pressure2_pa, temperature2_k=b.temperature2_k,
-                                   velocity2_m_s=b.velocity2_m_s) for b in out.boundaries]
     return types["BrakeStates"](
         header=header(types, t_ns), step=out.step, submodel=out.submodel, first_wagon=out.first_wagon,
         brake_pipe_pa=arr(types, 'f64', out.brake_pipe_pa), aux_reservoir_pa=arr(types, 'f64', out.aux_reservoir_pa),
         brake_cylinder_pa=arr(types, 'f64', out.brake_cylinder_pa), brake_cylinder_max_pa=arr(types, 'f64', out.brake_cylinder_max_pa),
         brake_start_ns=arr(types, 'i64', out.brake_start_ns), release_start_ns=arr(types, 'i64', out.release_start_ns),
-        boundaries=bnds, port_vehicle=arr(types, 'u16', out.port_vehicle),
+        port_vehicle=arr(types, 'u16', out.port_vehicle),
         port_pressure_pa=arr(types, 'f64', out.port_pressure_pa), port_temperature_k=arr(types, 'f64', out.port_temperature_k),
         air_mass_kg=float(out.air_mass_kg), air_mass_out_kg=float(out.air_mass_out_kg))
 
 
-def boundaries_from(msg: Any) -> list[Boundary]:
-    return [Boundary(int(b.interface), float(b.pressure_pa), float(b.temperature_k), float(b.velocity_m_s),
-                     float(b.mass_flux_kg), float(b.pressure2_pa), float(b.temperature2_k), float(b.velocity2_m_s))
-            for b in msg.boundaries]
+# HaloState goes over the wire as bytes built with numpy (``cdr.py``): it is the one message every brake
+# sub-model sends every round, and rclpy's message objects cost more than the physics of a round
+_HALO = (("cell_start", "cell_start"), ("cell_stop", "cell_stop"), ("mass_kg", "mass_kg"),
+         ("momentum", "momentum_kg_m2_s"), ("energy_j", "energy_j"), ("wagon", "wagon"), ("piston_m", "piston_m"),
+         ("slide_m", "slide_m"), ("bc_stroke_m", "bc_stroke_m"), ("emergency", "emergency"),
+         ("chamber_mass_kg", "chamber_mass_kg"), ("chamber_energy_j", "chamber_energy_j"),
+         ("chamber_volume_m3", "chamber_volume_m3"))
+
+
+def halo_bytes(strip: HaloStrip, step: int, t_ns: int) -> bytes:
+    """A serialized heavyhaul_msgs/HaloState."""
+    fields = {f: getattr(strip, a) for a, f in _HALO}
+    return cdr.encode(cdr.HALO_LAYOUT, t_ns, {"step": step, "submodel": strip.submodel, **fields})
+
+
+def halo_from_bytes(raw: bytes) -> tuple[int, HaloStrip]:
+    """(state index, strip) of a serialized HaloState."""
+    d = cdr.decode(cdr.HALO_LAYOUT, raw)
+    return d["step"], HaloStrip(submodel=d["submodel"], **{a: d[f] for a, f in _HALO})
+
+
+def cylinders_msg(types: Types, first_step: int, t_ns: int, submodel: int, first_wagon: int, rows: list) -> Any:
+    """Brake-cylinder pressures [Pa gauge] of consecutive states from ``first_step`` (one row per state)."""
+    wagons = len(rows[0]) if rows else 0
+    return types["BrakeCylinders"](header=header(types, t_ns), first_step=first_step, submodel=submodel,
+                                   first_wagon=first_wagon, wagons=wagons,
+                                   brake_cylinder_pa=arr(types, 'f64', np.concatenate(rows) if rows else []))
+
+
+def cylinders_from(msg: Any) -> list[tuple[int, np.ndarray]]:
+    """(state index, cylinder pressures) of every row."""
+    a = np.asarray(msg.brake_cylinder_pa, dtype=np.float64)
+    n = int(msg.wagons)
+    rows = a.reshape(-1, n) if n else np.zeros((0, 0))
+    return [(int(msg.first_step) + r, rows[r]) for r in range(rows.shape[0])]
 
 
 # ---------------------------------------------------------------- locomotives
@@ -101,6 +129,11 @@ def loco_msg(types: Types, out: LocoValveOutput, step: int, t_ns: int) -> Any:
         exhaust_area_m2=arr(types, 'f64', out.exhaust_area_m2), vent_area_m2=arr(types, 'f64', out.vent_area_m2),
         handle=arr(types, 'u8', out.handle), traction_demand=arr(types, 'f64', out.traction_demand),
         electric_brake_demand=arr(types, 'f64', out.electric_brake_demand))
+
+
+def window_msg(types: Types, short: str, states: list, t_ns: int) -> Any:
+    """A LocoStates / EotStates message of consecutive state messages."""
+    return types[short](header=header(types, t_ns), states=states)
 
 
 def loco_from(msg: Any) -> LocoValveOutput:

@@ -54,16 +54,19 @@ class ControlValves:
         self.slide_m = np.zeros(n)       # slide valve
         self.emergency = np.zeros(n, dtype=np.int8)
         self.bc_stroke_m = np.zeros(n)
-        self.exhausted_kg = 0.0          # cumulative air vented to atmosphere by these valves
+        self.exhausted_kg = 0.0          # cumulative air vented to atmosphere by the owned valves
+        self.owned = (0, n)              # valves this block answers for (the others mirror a neighbour's)
 
     def kernel_args(self):
-        return (self.x_m, self.slide_m, self.emergency, self.bc_stroke_m, self.cm, self.ce, self.cv, self.vpar)
+        return (self.x_m, self.slide_m, self.emergency, self.bc_stroke_m, self.cm, self.ce, self.cv, self.vpar,
+                *self.owned)
 
     def pressure_abs_pa(self, chamber: int) -> np.ndarray:
         return (GAMMA_AIR - 1.0) * self.ce[chamber] / self.cv[chamber]
 
     def air_mass_kg(self) -> float:
-        return float(self.cm.sum())
+        """Air in the owned valves' chambers."""
+        return float(self.cm[:, self.owned[0]:self.owned[1]].sum())
 
     @property
     def bc_gauge_pa(self) -> np.ndarray:

@@ -19,9 +19,18 @@ def brake_topic(j: int) -> str:
     return f"/brake/submodel_{j}/states"
 
 
-def exchange_topic(j: int) -> str:
-    """The same BrakeStates every round, for the lockstep readers (neighbours, dynamics); not recorded."""
-    return f"/brake/submodel_{j}/exchange"
+def halo_topic(j: int) -> str:
+    """Sub-model j's HaloState every round, for the sub-models whose halo covers its cells; not recorded."""
+    return f"/brake/submodel_{j}/halo"
+
+
+def cylinders_topic(j: int) -> str:
+    """Sub-model j's cylinder pressures of a whole window (BrakeCylinders), for the dynamics; not recorded."""
+    return f"/brake/submodel_{j}/cylinders"
+
+
+LOCO_WINDOW = "/loco/window"       # LocoStates of a whole window, for brake sub-models and the dynamics
+EOT_WINDOW = "/eot/window"         # EotStates of a whole window, for the brake sub-model(s) reaching the tail
 
 
 @dataclass
@@ -31,58 +40,66 @@ class NodePlan:
     args: list[str] = field(default_factory=list)
     publishes: dict[str, str] = field(default_factory=dict)      # topic -> short type
     inputs: list[str] = field(default_factory=list)               # state topics read each round (lockstep)
-    lockstep: bool = True                                         # acknowledges every round
+    lockstep: bool = True                                         # acknowledges every window
+
+
+def has_eot(model: Model) -> bool:
+    return bool(model.consist.eot and model.brake_enabled)
 
 
 def topics(model: Model) -> dict[str, str]:
-    """Every topic of the run with its type (what the recorder records)."""
+    """Every topic of the run with its type."""
     out = {"/clock": "rosgraph_msgs/msg/Clock", "/lockstep/step": "Step", "/lockstep/done": "StepDone",
            "/lockstep/command": "DriverCommand", "/driver_command": "DriverCommand"}
     for j in range(1, model.n_submodels + 1):
         out[brake_topic(j)] = "BrakeStates"
-        out[exchange_topic(j)] = "BrakeStates"
+        if model.n_submodels > 1:
+            out[halo_topic(j)] = "HaloState"
+        out[cylinders_topic(j)] = "BrakeCylinders"
     out["/loco/state"] = "LocoState"
-    if model.consist.eot and model.brake_enabled:
+    out[LOCO_WINDOW] = "LocoStates"
+    if has_eot(model):
         out["/eot/state"] = "EotState"
+        out[EOT_WINDOW] = "EotStates"
     out["/train/state"] = "TrainState"
     return out
 
 
-# Lockstep traffic the bag does not keep: one StepDone per node and round costs the recorder a callback each
-# (11 a round in the full graph) and carries nothing physical; the coordinator's per-node statistics go to
-# the run directory's coordinator.json (and the launcher's result) instead.
-NOT_RECORDED = ("/lockstep/done",)
-
-
+# Lockstep traffic the bag does not keep: one StepDone per node and window carries nothing physical (the
+# coordinator's per-node statistics go to coordinator.json); halo strips, window batches and cylinder
+# batches repeat, in the lockstep's own form, what the recorded state topics hold.
 def recorded_topics(model: Model) -> dict[str, str]:
-    return {t: ty for t, ty in topics(model).items() if t not in NOT_RECORDED and not t.endswith("/exchange")}
+    return {t: ty for t, ty in topics(model).items()
+            if t != "/lockstep/done" and not t.endswith(("/halo", "/cylinders", "/window"))}
 
 
 def decimated_publications(model: Model) -> set[str]:
     """State topics only the recorder reads: their publishers send only the states the bag keeps (the
     recorder's decimation, ``recording.Decimator``), not one per round."""
-    return {brake_topic(j) for j in range(1, model.n_submodels + 1)} | {"/train/state"}
+    out = {brake_topic(j) for j in range(1, model.n_submodels + 1)} | {"/train/state", "/loco/state"}
+    return out | ({"/eot/state"} if has_eot(model) else set())
 
 
 def plan(model: Model) -> list[NodePlan]:
     nodes: list[NodePlan] = []
     n = model.n_submodels
-    tail_sub = model.submodel_of_vehicle(model.consist.n_vehicles) if n else 0
-    loco_subs = {model.submodel_of_vehicle(v + 1) for v in model.consist.loco_vehicles} if n else set()
-    has_eot = model.consist.eot and model.brake_enabled
     for j in range(1, n + 1):
-        inputs = [exchange_topic(i) for i in (j - 1, j + 1) if 1 <= i <= n]
-        if j in loco_subs:
-            inputs.append("/loco/state")
-        if has_eot and j == tail_sub:
-            inputs.append("/eot/state")
-        nodes.append(NodePlan(f"brake_{j}", "nodes.brake_submodel_node", ["--index", str(j)],
-                              {brake_topic(j): "BrakeStates", exchange_topic(j): "BrakeStates"}, inputs))
-    nodes.append(NodePlan("loco_valves", "nodes.loco_valves_node", [], {"/loco/state": "LocoState"}, []))
-    if has_eot:
-        nodes.append(NodePlan("eot", "nodes.eot_node", [], {"/eot/state": "EotState"}, []))
+        inputs = [halo_topic(i) for i in model.halo_sources(j)]
+        ports = model.ports_in_reach(j)
+        if any(model.consist.types[v - 1].kind == "locomotive" for v in ports):
+            inputs.append(LOCO_WINDOW)
+        if has_eot(model) and model.consist.n_vehicles in ports:
+            inputs.append(EOT_WINDOW)
+        pubs = {brake_topic(j): "BrakeStates", cylinders_topic(j): "BrakeCylinders"}
+        if n > 1:
+            pubs[halo_topic(j)] = "HaloState"
+        nodes.append(NodePlan(f"brake_{j}", "nodes.brake_submodel_node", ["--index", str(j)], pubs, inputs))
+    nodes.append(NodePlan("loco_valves", "nodes.loco_valves_node", [],
+                          {"/loco/state": "LocoState", LOCO_WINDOW: "LocoStates"}, []))
+    if has_eot(model):
+        nodes.append(NodePlan("eot", "nodes.eot_node", [], {"/eot/state": "EotState", EOT_WINDOW: "EotStates"}, []))
     nodes.append(NodePlan("dynamics", "nodes.dynamics_node", [], {"/train/state": "TrainState"},
-                          [exchange_topic(j) for j in range(1, n + 1)] + ["/loco/state"]))
+                          [cylinders_topic(j) for j in range(1, n + 1)] + [LOCO_WINDOW]))
     return nodes
 
 

@@ -10,18 +10,19 @@ from . import kern_pipe, kern_valve
 from .kern_gas import CP, G, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA
 
-# columns of the relay table (one row per relay valve at a port)
-R_CELL, R_TARGET, R_SUP_P, R_SUP_T, R_A_CHG, R_A_EXH, R_A_VENT, R_DEAD, R_SPAN = range(9)
+# columns of the relay table (one row per relay valve at a port; R_OWNED 1 = the ledger counts its flow)
+R_CELL, R_TARGET, R_SUP_P, R_SUP_T, R_A_CHG, R_A_EXH, R_A_VENT, R_DEAD, R_SPAN, R_OWNED = range(10)
 
 
 @njit(cache=True)
 def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
-                m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends,
-                tee, x, slide, em, stroke, cm, ce, cv, vpar,
+                m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi,
+                tee, x, slide, em, stroke, cm, ce, cv, vpar, w_lo, w_hi,
                 relays, lin,
                 bc_max, brake_start, release_start, applying, releasing, bc_at_release, threshold,
                 acc):
-    """``acc`` accumulates [valve vented, ports out - in, front face out, rear face out] in kg."""
+    """``acc`` accumulates, for the owned cells, valves and ports only: [valves vented, ports out - in,
+    front face out, rear face out] in kg."""
     n = m.size
     nw = x.size
     atm = ATMOSPHERE_ABS_PA
@@ -43,7 +44,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             bp_p[j] = p[tee[j]]
             bp_t[j] = t[tee[j]]
         if nw:
-            acc[0] += kern_valve.step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, vpar, qv, hv)
+            acc[0] += kern_valve.step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, vpar, w_lo, w_hi, qv, hv)
             for j in range(nw):
                 src_m[tee[j]] += qv[j]
                 src_e[tee[j]] += hv[j]
@@ -57,8 +58,9 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             q_out = max(orifice(p[c], t[c], atm, AMBIENT_K, relays[r, R_A_EXH] * open_exh + relays[r, R_A_VENT], lin), 0.0)
             src_m[c] += q_in - q_out
             src_e[c] += CP * (q_in * relays[r, R_SUP_T] - q_out * t[c])
-            acc[1] += dt * (q_out - q_in)
-        mf, mb = kern_pipe.step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, src_e, dt)
+            if relays[r, R_OWNED] > 0.5:
+                acc[1] += dt * (q_out - q_in)
+        mf, mb = kern_pipe.step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt)
         acc[2] -= mf
         acc[3] += mb
         t_ns = t0_ns + (sub + 1) * dt_sub_ns

@@ -1,8 +1,9 @@
 """Compiled (numba) kernel of the brake-pipe finite-volume scheme (equations in ``pipe.py``).
 
 State per cell: mass m [kg] (pipe part plus side volume), momentum density q = rho u [kg/(m^2 s)] of the
-pipe part, total energy E [J]. Ghost ends: ``closed`` (end cock: no mass or energy flux, pressure force
-only) or a neighbour's (p, T, u).
+pipe part, total energy E [J]. Both ends of a segment are closed (end cocks, mirror
+ghosts); a sub-model's segment reaches into its neighbours' cells far enough that its own cells never
+feel those ends within a round (``brake_submodel.py``).
 """
 
 from __future__ import annotations
@@ -45,23 +46,18 @@ def _rusanov(rl, ul, pl, rr, ur, pr):
 
 
 @njit(cache=True)
-def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, src_e, dm, dq, de, fr):
-    """Time derivatives of (m, q, e) and the friction rate; returns the mass flow through the front and
-    rear faces [kg/s] (towards the rear positive). ``ends`` = [front_closed, p, T, u, rear_closed, p, T, u]."""
+def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm, dq, de, fr):
+    """Time derivatives of (m, q, e) and the friction rate of a segment with closed ends (end cocks: no
+    mass or energy flux, pressure force only); returns the mass flow through faces ``f_lo`` and ``f_hi``
+    [kg/s] (towards the rear positive; face f lies in front of cell f)."""
     n = m.size
     rho = np.empty(n + 2)
     u = np.empty(n + 2)
     p = np.empty(n + 2)
     t = np.empty(n)
     primitives(m, q, e, vol, pvol, rho[1:-1], u[1:-1], p[1:-1], t)
-    if ends[0] > 0.5:
-        rho[0], u[0], p[0] = rho[1], -u[1], p[1]
-    else:
-        rho[0], u[0], p[0] = ends[1] / (R * ends[2]), ends[3], ends[1]
-    if ends[4] > 0.5:
-        rho[n + 1], u[n + 1], p[n + 1] = rho[n], -u[n], p[n]
-    else:
-        rho[n + 1], u[n + 1], p[n + 1] = ends[5] / (R * ends[6]), ends[7], ends[5]
+    rho[0], u[0], p[0] = rho[1], -u[1], p[1]
+    rho[n + 1], u[n + 1], p[n + 1] = rho[n], -u[n], p[n]
     sr = np.zeros(n + 2)
     su = np.zeros(n + 2)
     sp = np.zeros(n + 2)
@@ -70,18 +66,6 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, 
             sr[i] = _minmod(rho[i] - rho[i - 1], rho[i + 1] - rho[i])
             su[i] = _minmod(u[i] - u[i - 1], u[i + 1] - u[i])
             sp[i] = _minmod(p[i] - p[i - 1], p[i + 1] - p[i])
-        # a neighbour's ghost cell gets its slope from the neighbour's second cell, so the interface face is
-        # reconstructed as it is inside an unsplit pipe (closed ends and unknown second cells keep slope 0)
-        if ends[0] < 0.5 and ends.size > 8 and ends[8] > 0.0:
-            r2, u2, p2 = ends[8] / (R * ends[9]), ends[10], ends[8]
-            sr[0] = _minmod(rho[0] - r2, rho[1] - rho[0])
-            su[0] = _minmod(u[0] - u2, u[1] - u[0])
-            sp[0] = _minmod(p[0] - p2, p[1] - p[0])
-        if ends[4] < 0.5 and ends.size > 8 and ends[11] > 0.0:
-            r2, u2, p2 = ends[11] / (R * ends[12]), ends[13], ends[11]
-            sr[n + 1] = _minmod(rho[n + 1] - rho[n], r2 - rho[n + 1])
-            su[n + 1] = _minmod(u[n + 1] - u[n], u2 - u[n + 1])
-            sp[n + 1] = _minmod(p[n + 1] - p[n], p2 - p[n + 1])
     f_front = 0.0
     f_rear = 0.0
     for i in range(n):
@@ -92,13 +76,13 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, 
         a, b = f, f + 1
         rl, ul, pl = rho[a] + 0.5 * sr[a], u[a] + 0.5 * su[a], p[a] + 0.5 * sp[a]
         rr, ur, pr = rho[b] - 0.5 * sr[b], u[b] - 0.5 * su[b], p[b] - 0.5 * sp[b]
-        if (f == 0 and ends[0] > 0.5) or (f == n and ends[4] > 0.5):
+        if f == 0 or f == n:
             fm, fq, fe = 0.0, (p[1] if f == 0 else p[n]), 0.0
         else:
             fm, fq, fe = _rusanov(rl, ul, pl, rr, ur, pr)
-        if f == 0:
+        if f == f_lo:
             f_front = area * fm
-        if f == n:
+        if f == f_hi:
             f_rear = area * fm
         if a >= 1:                    # flux leaves real cell a-1
             dm[a - 1] -= area * fm
@@ -119,12 +103,12 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, 
 
 
 @njit(cache=True)
-def step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, src_e, dt):
-    """One Heun (order 2) or Euler (order 1) step in place; returns the mass [kg] through front and rear
-    faces during the step (towards the rear positive). Friction is applied semi-implicitly."""
+def step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt):
+    """One Heun (order 2) or Euler (order 1) step in place; returns the mass [kg] through faces ``f_lo``
+    and ``f_hi`` during the step (towards the rear positive). Friction is applied semi-implicitly."""
     n = m.size
     dm1, dq1, de1, fr1 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    ff1, fb1 = rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, src_e, dm1, dq1, de1, fr1)
+    ff1, fb1 = rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm1, dq1, de1, fr1)
     if order < 2:
         for i in range(n):
             m[i] += dt * dm1[i]
@@ -137,7 +121,7 @@ def step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, s
         q1[i] = (q[i] + dt * dq1[i]) / (1.0 + dt * fr1[i])
         e1[i] = e[i] + dt * de1[i]
     dm2, dq2, de2, fr2 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    ff2, fb2 = rates(m1, q1, e1, vol, pvol, dx, area, diam, hmin, wall_k, order, ends, src_m, src_e, dm2, dq2, de2, fr2)
+    ff2, fb2 = rates(m1, q1, e1, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm2, dq2, de2, fr2)
     for i in range(n):
         m[i] += 0.5 * dt * (dm1[i] + dm2[i])
         q[i] = (q[i] + 0.5 * dt * (dq1[i] + dq2[i])) / (1.0 + 0.5 * dt * (fr1[i] + fr2[i]))

@@ -117,9 +117,9 @@ def _velocity(net, friction, v):
 
 
 @njit(cache=True)
-def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, q_pipe, h_pipe):
+def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe, h_pipe):
     """Advance every valve by dt with the pipe at the tees (bp_p absolute, bp_t); fills the mass and
-    enthalpy flows into the pipe; returns the air vented to atmosphere [kg]."""
+    enthalpy flows into the pipe; returns the air valves w_lo..w_hi-1 vented to atmosphere [kg]."""
     atm, t_atm, lin = ATMOSPHERE_ABS_PA, AMBIENT_K, v[I_LIN]
     vented = 0.0
     dmc = np.zeros(5)
@@ -196,7 +196,8 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, q_pipe, h_pipe):
             tu = tc[c] if qf >= 0.0 else t_atm
             dmc[c] -= qf
             dec_[c] -= qf * CP * tu
-        vented += dt * (q_qv + q_exh + q_ev)
+        if w_lo <= i < w_hi:
+            vented += dt * (q_qv + q_exh + q_ev)
         q_pipe[i] = qp
         h_pipe[i] = hp
         # brake cylinder piston: quasi-static stroke inside its friction band

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .brake_submodel import BrakeSubmodel
+from .brake_submodel import BrakeSubmodel, halo_cells, halo_sources, reach_cells
 from .commands import Command, Handle
 from .draft_gear import Connections, GearCurve
 from .dynamics import AirBrakeLaw, DavisResistance, TractionLaw, TrainDynamics
@@ -163,7 +163,8 @@ class Model:
     # ------------------------------------------------------------------ factories
     def make_brake(self, index: int) -> BrakeSubmodel:
         b = self.scenario["brake"]
-        return BrakeSubmodel(self.consist, self.layout, self.spans[index - 1], len(self.spans), self.brake_params,
+        return BrakeSubmodel(self.consist, self.layout, self.spans, index, self.brake_params,
+                             halo=self.halo,
                              set_pressure_pa=self.set_pressure_pa, threshold_pa=b["threshold_kpa"] * 1e3,
                              charged=b["charged"])
 
@@ -251,6 +252,22 @@ class Model:
             names.append("eot")
         names.append("dynamics")
         return names
+
+    @property
+    def halo(self) -> int:
+        return halo_cells(self.brake_params.pipe.order, self.timing.brake_substeps)
+
+    def halo_sources(self, index: int) -> list[int]:
+        return halo_sources(self.spans, index, self.halo, self.layout.n_cells)
+
+    def ports_in_reach(self, index: int) -> list[int]:
+        """1-based vehicles whose pipe port (locomotive relay valve; EOT at the tail) sub-model ``index``
+        integrates (its own, and those in its halo)."""
+        e0, e1 = reach_cells(self.spans, index, self.halo, self.layout.n_cells)
+        out = [v + 1 for v in self.consist.loco_vehicles if e0 <= self.layout.tee_cell[v] < e1]
+        if self.consist.eot and e1 == self.layout.n_cells:
+            out.append(self.consist.n_vehicles)
+        return out
 
     def submodel_of_vehicle(self, vehicle: int) -> int:
         """1-based sub-model holding the pipe of a 1-based vehicle."""

@@ -11,12 +11,11 @@ h = max(h_min, f/8 rho |u| cp). Side volumes (tee branches) add capacity to a ce
 but carry no momentum. Scheme: Rusanov (local Lax-Friedrichs) face fluxes, optional MUSCL minmod
 reconstruction of (rho, u, p) with Heun (RK2) time stepping; friction is applied semi-implicitly.
 The scheme is compiled (``kern_pipe.py``); this class holds the state.
-Each end has a ghost cell: a closed end cock (mirror) or a neighbour's state (sub-model coupling).
+Both ends are closed end cocks (mirror ghost cells). A brake sub-model's segment carries, besides its own
+cells, copies of its neighbours' cells next to it (the halo, ``brake_submodel.py``).
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,21 +23,9 @@ from . import kern_pipe
 from .parameters import CV_AIR_J_KGK, R_AIR_J_KGK
 
 
-@dataclass
-class GhostState:
-    """Primitive state of a ghost cell (a neighbour sub-model's boundary cell) and of the cell beyond it
-    (the neighbour's second cell), which gives the ghost its MUSCL slope; pressure 0 = not known (slope 0)."""
-
-    pressure_abs_pa: float
-    temperature_k: float
-    velocity_m_s: float
-    pressure2_abs_pa: float = 0.0
-    temperature2_k: float = 0.0
-    velocity2_m_s: float = 0.0
-
-
 class PipeSegment:
-    """A contiguous run of brake-pipe cells. ``front``/``rear`` None = closed end cock."""
+    """A contiguous run of brake-pipe cells with closed ends. ``owned`` = (first, stop) local cells whose
+    face fluxes the ledger keeps (the whole segment unless it carries a halo)."""
 
     def __init__(self, dx_m: np.ndarray, diameter_m: float, side_volume_m3: np.ndarray,
                  pressure_abs_pa: float, temperature_k: float, *, wall_k: float,
@@ -56,22 +43,9 @@ class PipeSegment:
         self.mass_kg = rho * self.volume_m3
         self.momentum = np.zeros(self.n)             # rho u [kg/(m^2 s)], in the pipe part of the cell
         self.energy_j = self.mass_kg * CV_AIR_J_KGK * temperature_k
-        self.front: GhostState | None = None
-        self.rear: GhostState | None = None
-        self.front_mass_out_kg = 0.0                  # air that left through the front face (towards the front)
-        self.rear_mass_out_kg = 0.0                   # air that left through the rear face (towards the rear)
-
-    def ends(self) -> np.ndarray:
-        """The ghost description the kernel takes: [front_closed, p, T, u, rear_closed, p, T, u,
-        front p2, T2, u2, rear p2, T2, u2] (second cells: p2 = 0 when unknown)."""
-        out = np.zeros(14)
-        for k, k2, g in ((0, 8, self.front), (4, 11, self.rear)):
-            if g is None:
-                out[k] = 1.0
-            else:
-                out[k + 1:k + 4] = (g.pressure_abs_pa, g.temperature_k, g.velocity_m_s)
-                out[k2:k2 + 3] = (g.pressure2_abs_pa, g.temperature2_k, g.velocity2_m_s)
-        return out
+        self.owned = (0, self.n)
+        self.front_mass_out_kg = 0.0                  # air that left the owned cells through their front face
+        self.rear_mass_out_kg = 0.0                   # air that left the owned cells through their rear face
 
     def primitives(self):
         """(rho, u, p, T) of every cell."""
@@ -89,11 +63,12 @@ class PipeSegment:
         return self.primitives()[3]
 
     def total_mass_kg(self) -> float:
-        return float(self.mass_kg.sum())
+        """Air in the owned cells."""
+        return float(self.mass_kg[self.owned[0]:self.owned[1]].sum())
 
     def kernel_args(self):
         return (self.mass_kg, self.momentum, self.energy_j, self.volume_m3, self.pipe_volume_m3, self.dx_m,
-                self.area_m2, self.diameter_m, self.h_min, self.wall_k, self.order, self.ends())
+                self.area_m2, self.diameter_m, self.h_min, self.wall_k, self.order, *self.owned)
 
     def advance(self, dt_s: float, src_mass_kg_s: np.ndarray, src_energy_w: np.ndarray) -> None:
         """One time step with side sources (kg/s, W) held constant over the step."""

@@ -23,8 +23,8 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from .codec import full_type
 
-_MSG_NAMES = ("DriverCommand", "Step", "StepDone", "BoundaryState", "BrakeStates", "LocoState", "EotState",
-              "TrainState")
+_MSG_NAMES = ("DriverCommand", "Step", "StepDone", "HaloState", "BrakeStates", "BrakeCylinders", "LocoState",
+              "EotState", "LocoStates", "EotStates", "TrainState")
 
 LOCKSTEP_QOS = Qos(QosHistory.KEEP_ALL, 0, QosReliability.RELIABLE, QosDurability.VOLATILE, QosTime(0, 0),
                    QosTime(0, 0), QosLiveliness.AUTOMATIC, QosTime(0, 0), False)

@@ -90,6 +90,8 @@ SCHEMA: dict[str, Any] = {
     },
     "schedule": {
         "exchange_step_ms": F(float, 10.0, 0.1, 1000.0, doc="lockstep communication step"),
+        "window_rounds": F(int, 10, 1, 100000, doc="graph: rounds the coordinator grants at a time (a user's "
+                                                   "driver command takes effect at the next window)"),
         "brake_substep_ms": F(float, 1.0, 0.01, 100.0, doc="brake integration step"),
         "dynamics_substep_ms": F(float, 1.0, 0.01, 100.0, doc="dynamics integration step"),
     },

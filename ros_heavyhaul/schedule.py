@@ -3,8 +3,8 @@
 State s of every component is its state at t = s * dt_ns. Round k (k = 0 .. n_rounds-1) takes every
 component from state k to state k+1, and reads only state-k outputs of the others (a Jacobi schedule):
 
-    brake_j    reads brake_{j-1} and brake_{j+1} boundary states (k), loco_valves (k) if it holds a
-               locomotive's pipe, eot (k) if it holds the tail; and the command of round k
+    brake_j    reads the halo strips (k) of the sub-models its halo covers (its neighbours), loco_valves (k)
+               if a locomotive's port is within its reach, eot (k) if the tail is; and the command of round k
     loco_valves reads the command of round k (lead; the remote repeats it after the radio lag)
     eot         reads the command of round k (acts after its action delay)
     dynamics    reads every brake_j's cylinder pressures (k) and loco_valves' demands (k)
@@ -20,27 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .brake_submodel import Boundary, BrakeOutput
+from .brake_submodel import BrakeOutput, HaloStrip
 from .commands import Command
 from .codec import relays_for
 from .dynamics import TrainOutput
 from .eot import EotOutput
 from .loco_valve import LocoValveOutput
 from .model import Model
-from .pipe import GhostState
-
-
-def _ghost(b: Boundary | None) -> GhostState | None:
-    return None if b is None else GhostState(b.pressure_pa, b.temperature_k, b.velocity_m_s,
-                                             b.pressure2_pa, b.temperature2_k, b.velocity2_m_s)
-
-
-def boundary_at(out: BrakeOutput | list[Boundary], interface: int) -> Boundary:
-    bnds = out.boundaries if isinstance(out, BrakeOutput) else out
-    for b in bnds:
-        if b.interface == interface:
-            return b
-    raise KeyError(f"interface {interface} not in the neighbour's output")
 
 
 class BrakeStepper:
@@ -53,20 +39,15 @@ class BrakeStepper:
         self._relay_band = (lp.relay_deadband_pa, lp.relay_full_open_pa)
         self.needs_loco = any(model.consist.types[v - 1].kind == "locomotive" for v in self.sub.port_vehicle)
         self.needs_eot = model.consist.eot and model.consist.n_vehicles in self.sub.port_vehicle
-        self.neighbours = [j for j in (index - 1, index + 1) if 1 <= j <= self.n]
+        self.halo_sources = list(self.sub.halo_sources)
 
     def initial(self) -> BrakeOutput:
         return self.sub.output(0)
 
-    def round(self, k: int, t_ns: int, cmd: Command, neighbour_boundaries: dict[int, list[Boundary]],
+    def round(self, k: int, t_ns: int, cmd: Command, halos: dict[int, HaloStrip | None],
               loco: LocoValveOutput | None, eot: EotOutput | None) -> BrakeOutput:
-        front = rear = None
-        if self.index > 1:
-            front = boundary_at(neighbour_boundaries[self.index - 1], self.index - 1)
-        if self.index < self.n:
-            rear = boundary_at(neighbour_boundaries[self.index + 1], self.index)
-        self.sub.set_ghosts(_ghost(front), _ghost(rear))
-        self.sub.reconcile(front.mass_flux_kg if front else None, rear.mass_flux_kg if rear else None)
+        for j in self.halo_sources:
+            self.sub.apply_halo(halos[j])
         for v in self.sub.port_vehicle:
             self.sub.set_relays(v, relays_for(v, loco, eot, *self._relay_band))
         tm = self.model.timing
@@ -137,8 +118,8 @@ class InprocGraph:
     def round(self, k: int, cmd: Command) -> RoundStates:
         t_ns = k * self.model.timing.dt_ns
         prev = self.states
-        bnds = {j: o.boundaries for j, o in prev.brakes.items()}
-        brakes = {j: b.round(k, t_ns, cmd, bnds, prev.loco if b.needs_loco else None,
+        halos = {j: o.halo for j, o in prev.brakes.items()}
+        brakes = {j: b.round(k, t_ns, cmd, halos, prev.loco if b.needs_loco else None,
                              prev.eot if b.needs_eot else None) for j, b in self.brakes.items()}
         loco = self.loco.round(k, t_ns, cmd)
         eot = self.eot.round(k, t_ns, cmd) if self.eot else None

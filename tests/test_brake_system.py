@@ -126,30 +126,20 @@ def test_deep_service_reduction_does_not_trip_emergency():
 
 
 def test_air_mass_is_conserved_across_sub_model_boundaries():
-    """Partitioned model (4 sub-models): the air held everywhere plus what left through exhausts and came in
-    from supplies, excluding what crossed interfaces, stays constant. The interface faces cancel exactly
-    once both sides have reconciled their flux estimates (one round late), so the only imbalance left is
-    the last round's not yet reconciled difference."""
+    """Partitioned model (4 sub-models): the air each sub-model holds in its own cells and valves plus what
+    left its own exhausts, ports and interface faces, summed over the sub-models, stays constant; the
+    interface faces cancel exactly, because both sides compute the same face flux (the halo)."""
     from conftest import SCENARIOS
     model, graph, rows = run(SCENARIOS / "test_small.yaml", "brake.tail_charger=true", "duration_s=4.0",
                              "commands.script=[{t_s: 0.2, handle: service, reduction_kpa: 70.0}, "
                              "{t_s: 2.5, handle: release}]", every=1)
     n = model.n_submodels
     assert n == 4
-
     held_plus_out = [sum(b.air_mass_kg + b.air_mass_out_kg for b in st.brakes.values()) for _, st in rows]
-    assert np.ptp(held_plus_out) / held_plus_out[0] < 1e-12        # each sub-model's own ledger
-    last = rows[-1][1].brakes
-    pending = 0.0                                                  # the last round's unreconciled differences
-    gross = 0.0
-    for j in range(1, n):
-        rear = next(b for b in last[j].boundaries if b.interface == j)
-        front = next(b for b in last[j + 1].boundaries if b.interface == j)
-        pending += abs(rear.mass_flux_kg - front.mass_flux_kg)
-        gross += abs(rear.mass_flux_kg)
-    faces = sum(graph.brakes[j].sub.pipe.front_mass_out_kg + graph.brakes[j].sub.pipe.rear_mass_out_kg
-                for j in range(1, n + 1))
-    # interface face ledgers of neighbours cancel but for the pending last round
-    assert abs(faces) <= pending + 1e-15 * held_plus_out[0]
-    assert pending < 1e-6 * held_plus_out[0]                       # and that is one round's worth, tiny
-    assert gross > 0.0
+    assert np.ptp(held_plus_out) / held_plus_out[0] < 1e-12
+    subs = [graph.brakes[j].sub for j in range(1, n + 1)]
+    for j in range(n - 1):      # what left j through its rear face is exactly what entered j+1 at its front
+        assert subs[j].pipe.rear_mass_out_kg == -subs[j + 1].pipe.front_mass_out_kg
+    gross = sum(abs(s.pipe.rear_mass_out_kg) for s in subs[:-1])
+    assert gross > 1e-4 * held_plus_out[0]                   # air did cross the interfaces
+    assert subs[0].pipe.front_mass_out_kg == 0.0 and subs[-1].pipe.rear_mass_out_kg == 0.0   # end cocks

@@ -1,6 +1,7 @@
 """The partitioned brake model against the unsplit one (short versions; the full validation and 100 kPa
 cases over exchange steps of 1-20 ms are in benchmarks/equivalence.py). Same schedule as the graph, which
-tests/test_graph.py shows gives identical numbers."""
+tests/test_graph.py shows gives identical numbers. With the halo coupling (brake_submodel.py) the split
+model is the unsplit one to the last bit; a halo one integration step too narrow is not."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import pytest
 
 from conftest import SCENARIOS
 from ros_heavyhaul.commands import Command
+from ros_heavyhaul.brake_submodel import halo_cells
 from ros_heavyhaul.model import build_model
 from ros_heavyhaul.scenario import load_scenario
 from ros_heavyhaul.schedule import InprocGraph
@@ -19,9 +21,12 @@ TRAIN = ["train.formation=[{vehicle: HXD1}, {vehicle: C80, count: 27}, {vehicle:
          "commands.script=[{t_s: 0.5, handle: service, reduction_kpa: 100.0}, {t_s: 8.0, handle: release}]"]
 
 
-def run(submodels: int, exchange_ms: float):
+def run(submodels: int, exchange_ms: float, halo_short_by: int = 0):
     model = build_model(load_scenario(SCENARIOS / "test_small.yaml",
                                       TRAIN + [f"brake.submodels={submodels}", f"schedule.exchange_step_ms={exchange_ms}"]))
+    if halo_short_by:
+        model.__class__ = type("NarrowHaloModel", (type(model),),
+                               {"halo": property(lambda self: halo_cells(2, self.timing.brake_substeps) - halo_short_by)})
     g = InprocGraph(model)
     bc = []
     for k in range(model.timing.n_rounds):
@@ -34,15 +39,18 @@ def run(submodels: int, exchange_ms: float):
             "compression": st.train.max_compression_n.max()}
 
 
-@pytest.mark.parametrize("exchange_ms", [2.0, 10.0])
-def test_partitioned_equals_unsplit_within_the_issue_limits(exchange_ms):
+@pytest.mark.parametrize("exchange_ms", [2.0, 10.0, 20.0])
+def test_partitioned_equals_unsplit_exactly(exchange_ms):
     split, whole = run(4, exchange_ms), run(1, exchange_ms)
-    assert np.all(split["start"] > 0) and np.all(whole["start"] > 0)            # every wagon applied
-    assert np.max(np.abs(split["bc_max"] - whole["bc_max"])) <= 2e3               # cylinder maxima, 2 kPa
-    assert np.max(np.abs(split["start"] - whole["start"])) <= 0.05                # brake start, 0.05 s
-    assert np.max(np.abs(split["release"] - whole["release"])) <= 0.05            # release start, 0.05 s
-    assert split["tension"] == pytest.approx(whole["tension"], rel=0.02)          # coupler extremes, 2 %
-    assert split["compression"] == pytest.approx(whole["compression"], rel=0.02)
-    # at equal times the cylinders agree but for the steep fills, where a time shift of a few ms shows
-    d = np.abs(split["bc"] - whole["bc"])
-    assert np.mean(d > 2e3) < 0.02
+    assert np.all(split["start"] > 0) and np.all(split["release"] > 0)       # every wagon applied and released
+    assert np.array_equal(split["bc"], whole["bc"])                          # every wagon, every round
+    assert np.array_equal(split["start"], whole["start"]) and np.array_equal(split["release"], whole["release"])
+    assert np.array_equal(split["bc_max"], whole["bc_max"])
+    assert split["tension"] == whole["tension"] and split["compression"] == whole["compression"]
+
+
+def test_a_halo_one_step_too_narrow_is_not_exact():
+    """The exactness comes from the halo's width (4 cells per Heun step): one step short, the own cells
+    next to an interface feel the halo's closed outer end within the round."""
+    split, whole = run(4, 10.0, halo_short_by=4), run(1, 10.0)
+    assert np.max(np.abs(split["bc"] - whole["bc"])) > 0.0

@@ -10,7 +10,6 @@ float64[] brake_cylinder_pa     # brake-cylinder pressure, gauge [Pa]
 float64[] brake_cylinder_max_pa # largest brake-cylinder pressure so far, gauge [Pa], over every integration step
 int64[] brake_start_ns          # sim time at which the cylinder first exceeded the threshold after the application command [ns]; -1 none
 int64[] release_start_ns        # sim time at which the cylinder first fell the threshold below its value at the release command [ns]; -1 none
-BoundaryState[] boundaries      # states at this sub-model's interfaces (front one first), 0..2 entries
 uint16[] port_vehicle           # vehicle numbers (1 = lead locomotive) of the external ports in this sub-model [-]
 float64[] port_pressure_pa      # brake-pipe absolute pressure at each port [Pa]
 float64[] port_temperature_k    # brake-pipe temperature at each port [K]

@@ -1,10 +1,10 @@
-# A node's acknowledgement that it finished round `step` and published its state step+1.
+# A node's acknowledgement that it finished round `step` (the last of a window) and published its state step+1.
 uint64 STEP_READY=18446744073709551615  # step value of the one-off message: all my publishers have matched
 std_msgs/Header header          # stamp: simulation time at the end of the round
 uint64 step                     # round index k [-]
 string node                     # the node's name
-float64 compute_s               # wall time of the round's computation: messages to core types, physics, back [s] (profiling)
-float64 wait_s                  # wall time from receiving the tick to having every input of the round [s] (profiling)
-float64 physics_s               # wall time inside the physics core alone in this round [s] (profiling)
-float64 publish_s               # wall time publishing this round's outputs (serialization, DDS write) [s] (profiling)
-float64 cpu_s                   # CPU time of this node's process since its previous round's acknowledgement [s] (profiling)
+float64 compute_s               # wall time of the window's computation: messages to core types, physics, back [s] (profiling)
+float64 wait_s                  # wall time from receiving the tick to the window's end, less compute and publish [s] (profiling)
+float64 physics_s               # wall time inside the physics core alone in this window [s] (profiling)
+float64 publish_s               # wall time publishing this window's outputs (serialization, DDS write) [s] (profiling)
+float64 cpu_s                   # CPU time of this node's process since its previous acknowledgement [s] (profiling)

@@ -1,0 +1,71 @@
+"""Plain-CDR (little-endian XCDR1, the ROS 2 wire format) encoding of the flat lockstep messages with numpy,
+bypassing rclpy's Python message objects on the hot per-round path (HaloState): the nodes publish the bytes
+and subscribe raw. A field layout is a tuple of (name, kind) with kind one of the scalar or sequence kinds
+below; the message starts with a std_msgs/Header whose frame_id is empty. ``tests/test_cdr.py`` checks
+the bytes against rclpy's own serialization."""
+
+from __future__ import annotations
+
+import numpy as np
+
+_SCALAR = {"u64": np.dtype("<u8"), "u16": np.dtype("<u2"), "u32": np.dtype("<u4"), "i64": np.dtype("<i8")}
+_SEQ = {"f64[]": np.dtype("<f8"), "i64[]": np.dtype("<i8"), "u8[]": np.dtype("u1")}
+_ENCAPSULATION = b"\x00\x01\x00\x00"
+
+HALO_LAYOUT = (("step", "u64"), ("submodel", "u16"), ("cell_start", "i64[]"), ("cell_stop", "i64[]"),
+               ("mass_kg", "f64[]"), ("momentum_kg_m2_s", "f64[]"), ("energy_j", "f64[]"), ("wagon", "i64[]"),
+               ("piston_m", "f64[]"), ("slide_m", "f64[]"), ("bc_stroke_m", "f64[]"), ("emergency", "u8[]"),
+               ("chamber_mass_kg", "f64[]"), ("chamber_energy_j", "f64[]"), ("chamber_volume_m3", "f64[]"))
+
+
+def _pad(n: int, align: int) -> int:
+    return (-n) % align
+
+
+def encode(layout, t_ns: int, values: dict) -> bytes:
+    """Bytes of a message: Header(stamp = t_ns, frame_id = "") followed by the layout's fields. Every
+    sequence's elements are aligned to their size, also when it is empty, as rclpy (Fast-CDR) writes them
+    after a non-empty sequence; a HaloState always has cells, so that is the case met."""
+    sec, nsec = divmod(int(t_ns), 1_000_000_000)
+    parts = [np.array([sec], "<i4").tobytes(), np.array([nsec, 1], "<u4").tobytes(), b"\x00"]
+    n = 13
+    for name, kind in layout:
+        if kind in _SCALAR:
+            dt = _SCALAR[kind]
+            pad = _pad(n, dt.itemsize)
+            parts.append(b"\x00" * pad + np.array([values[name]], dt).tobytes())
+            n += pad + dt.itemsize
+        else:
+            dt = _SEQ[kind]
+            a = np.ascontiguousarray(values[name], dtype=dt)
+            pad = _pad(n, 4)
+            n += pad + 4
+            pad2 = _pad(n, dt.itemsize)
+            parts.append(b"\x00" * pad + np.array([a.size], "<u4").tobytes() + b"\x00" * pad2 + a.tobytes())
+            n += pad2 + a.nbytes
+    return _ENCAPSULATION + b"".join(parts)
+
+
+def decode(layout, raw: bytes) -> dict:
+    """The layout's fields of a message encoded as above (the header's stamp as ``t_ns``); sequences are
+    read-only numpy views of ``raw``."""
+    buf = memoryview(raw)[4:]
+    sec = int(np.frombuffer(buf, "<i4", 1, 0)[0])
+    nsec, flen = (int(v) for v in np.frombuffer(buf, "<u4", 2, 4))
+    n = 12 + flen
+    out = {"t_ns": sec * 1_000_000_000 + nsec}
+    for name, kind in layout:
+        if kind in _SCALAR:
+            dt = _SCALAR[kind]
+            n += _pad(n, dt.itemsize)
+            out[name] = int(np.frombuffer(buf, dt, 1, n)[0])
+            n += dt.itemsize
+        else:
+            dt = _SEQ[kind]
+            n += _pad(n, 4)
+            count = int(np.frombuffer(buf, "<u4", 1, n)[0])
+            n += 4
+            n += _pad(n, dt.itemsize)
+            out[name] = np.frombuffer(buf, dt, count, n)
+            n += count * dt.itemsize
+    return out

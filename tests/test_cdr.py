@@ -1,0 +1,46 @@
+"""The numpy CDR encoding of HaloState (ros_heavyhaul/cdr.py) against rclpy's own serialization."""
+
+from __future__ import annotations
+
+import array
+
+import numpy as np
+import pytest
+
+from ros_heavyhaul import cdr
+
+rclpy_ser = pytest.importorskip("rclpy.serialization")
+hmsg = pytest.importorskip("heavyhaul_msgs.msg")
+
+
+def values(n_cells: int, n_valves: int):
+    rng = np.random.default_rng(n_cells)
+    return dict(step=123456789012, submodel=7, cell_start=np.array([3, 50]), cell_stop=np.array([40, 90]),
+                mass_kg=rng.random(n_cells), momentum_kg_m2_s=rng.standard_normal(n_cells), energy_j=rng.random(n_cells),
+                wagon=np.arange(n_valves), piston_m=rng.random(n_valves), slide_m=rng.random(n_valves),
+                bc_stroke_m=rng.random(n_valves), emergency=(rng.random(n_valves) > 0.5).astype(np.uint8),
+                chamber_mass_kg=rng.random(5 * n_valves), chamber_energy_j=rng.random(5 * n_valves),
+                chamber_volume_m3=rng.random(5 * n_valves))
+
+
+@pytest.mark.parametrize("n_cells,n_valves", [(77, 5), (1, 0), (40, 1)])   # a strip always has cells
+def test_halo_bytes_are_what_rclpy_reads_and_writes(n_cells, n_valves):
+    from builtin_interfaces.msg import Time
+    from std_msgs.msg import Header
+    vals = values(n_cells, n_valves)
+    kinds = dict(cdr.HALO_LAYOUT)
+    code = {"f64[]": "d", "i64[]": "q", "u8[]": "B"}
+    kw = {k: array.array(code[kinds[k]], np.asarray(v).tobytes()) if kinds[k].endswith("[]") else v
+          for k, v in vals.items()}
+    ref_msg = hmsg.HaloState(header=Header(stamp=Time(sec=12, nanosec=345000000)), **kw)
+    mine = cdr.encode(cdr.HALO_LAYOUT, 12_345_000_000, vals)
+    ref = rclpy_ser.serialize_message(ref_msg)
+    assert len(mine) == len(ref)                    # same layout (rclpy leaves its padding bytes unset)
+    back = rclpy_ser.deserialize_message(mine, hmsg.HaloState)   # rclpy reads our bytes ...
+    assert back.header.stamp.sec == 12 and back.header.stamp.nanosec == 345000000
+    for k, v in vals.items():
+        assert np.array_equal(np.asarray(getattr(back, k)), v), k
+    d = cdr.decode(cdr.HALO_LAYOUT, ref)           # ... and we read rclpy's
+    assert d["t_ns"] == 12_345_000_000
+    for k, v in vals.items():
+        assert np.array_equal(d[k], v), k
