@@ -15,32 +15,30 @@ class BrakeSubmodelNode(LockstepNode):
         self.index = index
         self.topic, self.halo, self.cylinders = brake_topic(index), halo_topic(index), cylinders_topic(index)
         self.dt_ns = model.timing.dt_ns
-        self.rows: list = []             # this window's cylinder pressures, state after state
+        self.hists: list = []            # this window's cylinder pressure histories, round after round
 
     def _outputs(self, out, t_ns: int) -> list:
         res = [(self.topic, codec.brake_msg(TYPES, out, t_ns))] if self.topic_due(self.topic, t_ns) else []
         if self.halo in self.pubs and out.halo is not None:
             res.append((self.halo, codec.halo_bytes(out.halo, out.step, t_ns)))
-        self.rows.append(out.brake_cylinder_pa)
         return res
 
     def initial(self):
-        out = self.stepper.initial()
-        res = self._outputs(out, 0)
-        return res + self.window_outputs(-1, 1)
+        return self._outputs(self.stepper.initial(), 0)
 
     def compute(self, k, t_ns, cmd, inputs):
         halos = {j: inputs[halo_topic(j)] for j in self.stepper.halo_sources}
         loco = codec.loco_from(inputs[LOCO_WINDOW]) if LOCO_WINDOW in inputs else None
         eot = codec.eot_from(inputs[EOT_WINDOW]) if EOT_WINDOW in inputs else None
         out = self.physics(self.stepper.round, k, t_ns, cmd, halos, loco, eot)
+        self.hists.append(out.brake_cylinder_history_pa)
         return self._outputs(out, t_ns + self.dt_ns)
 
     def window_outputs(self, first, rounds):
         span = self.stepper.sub.span
-        msg = codec.cylinders_msg(TYPES, first + 1, (first + 1) * self.dt_ns, self.index,
-                                  span.wagons[0] if span.wagons else 0, self.rows)
-        self.rows = []
+        msg = codec.cylinders_msg(TYPES, first, first * self.dt_ns, self.index,
+                                  span.wagons[0] if span.wagons else 0, self.hists)
+        self.hists = []
         return [(self.cylinders, msg)]
 
 

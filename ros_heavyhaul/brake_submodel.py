@@ -103,6 +103,8 @@ class BrakeOutput:
     brake_start_ns: np.ndarray
     release_start_ns: np.ndarray
     halo: HaloStrip | None = None                              # what the neighbours mirror
+    brake_cylinder_history_pa: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))  # gauge, (steps, wagons):
+                                                               # at the end of every integration step of the round
     port_vehicle: list[int] = field(default_factory=list)      # 1-based
     port_pressure_pa: np.ndarray = field(default_factory=lambda: np.zeros(0))   # absolute
     port_temperature_k: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -235,16 +237,19 @@ class BrakeSubmodel:
         dt_sub_ns = dt_ns // n_substeps
         pipe, valves = self.pipe, self.valves
         acc = np.zeros(4)
+        hist = np.empty((n_substeps, self.valves.n))
         kern_brake.brake_round(
             n_substeps, dt_sub_ns * 1e-9, t_ns, dt_sub_ns, *pipe.kernel_args(), self.tee_local,
             *valves.kernel_args(), self.relay_table(), self.params.orifice.linear_pressure_ratio,
             self.bc_max_pa, self.brake_start_ns, self.release_start_ns, self.application_ns is not None,
-            self.release_ns is not None, self.bc_at_release_pa, self.threshold_pa, acc)
+            self.release_ns is not None, self.bc_at_release_pa, self.threshold_pa, hist, acc)
         valves.exhausted_kg += acc[0]
         self.port_mass_out_kg += acc[1]
         pipe.front_mass_out_kg += acc[2]
         pipe.rear_mass_out_kg += acc[3]
-        return self.output(step)
+        out = self.output(step)
+        out.brake_cylinder_history_pa = hist[:, self.w_own[0]:self.w_own[1]]
+        return out
 
     # ------------------------------------------------------------------ outputs
     def halo_strip(self) -> HaloStrip | None:

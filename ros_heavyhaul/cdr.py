@@ -24,8 +24,8 @@ def _pad(n: int, align: int) -> int:
 
 def encode(layout, t_ns: int, values: dict) -> bytes:
     """Bytes of a message: Header(stamp = t_ns, frame_id = "") followed by the layout's fields. Every
-    sequence's elements are aligned to their size, also when it is empty, as rclpy (Fast-CDR) writes them
-    after a non-empty sequence; a HaloState always has cells, so that is the case met."""
+    sequence's elements are aligned to their size, also when it is empty; rclpy reads these bytes
+    (tests/test_cdr.py, with and without empty sequences)."""
     sec, nsec = divmod(int(t_ns), 1_000_000_000)
     parts = [np.array([sec], "<i4").tobytes(), np.array([nsec, 1], "<u4").tobytes(), b"\x00"]
     n = 13
@@ -48,7 +48,8 @@ def encode(layout, t_ns: int, values: dict) -> bytes:
 
 def decode(layout, raw: bytes) -> dict:
     """The layout's fields of a message encoded as above (the header's stamp as ``t_ns``); sequences are
-    read-only numpy views of ``raw``."""
+    read-only numpy views of ``raw``. Also reads rclpy's own bytes when no sequence is empty (for an
+    empty one Fast-CDR's padding differs from ours)."""
     buf = memoryview(raw)[4:]
     sec = int(np.frombuffer(buf, "<i4", 1, 0)[0])
     nsec, flen = (int(v) for v in np.frombuffer(buf, "<u4", 2, 4))
@@ -66,6 +67,6 @@ def decode(layout, raw: bytes) -> dict:
             count = int(np.frombuffer(buf, "<u4", 1, n)[0])
             n += 4
             n += _pad(n, dt.itemsize)
-            out[name] = np.frombuffer(buf, dt, count, n)
+            out[name] = np.frombuffer(buf, dt, count, n) if count else np.zeros(0, dt)
             n += count * dt.itemsize
     return out

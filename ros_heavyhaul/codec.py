@@ -104,20 +104,22 @@ def halo_from_bytes(raw: bytes) -> tuple[int, HaloStrip]:
     return d["step"], HaloStrip(submodel=d["submodel"], **{a: d[f] for a, f in _HALO})
 
 
-def cylinders_msg(types: Types, first_step: int, t_ns: int, submodel: int, first_wagon: int, rows: list) -> Any:
-    """Brake-cylinder pressures [Pa gauge] of consecutive states from ``first_step`` (one row per state)."""
-    wagons = len(rows[0]) if rows else 0
-    return types["BrakeCylinders"](header=header(types, t_ns), first_step=first_step, submodel=submodel,
-                                   first_wagon=first_wagon, wagons=wagons,
-                                   brake_cylinder_pa=arr(types, 'f64', np.concatenate(rows) if rows else []))
+def cylinders_msg(types: Types, first_round: int, t_ns: int, submodel: int, first_wagon: int, hists: list) -> Any:
+    """Cylinder pressure histories [Pa gauge] of consecutive rounds from ``first_round``, each
+    (brake steps, wagons)."""
+    steps, wagons = hists[0].shape if hists else (0, 0)
+    return types["BrakeCylinders"](header=header(types, t_ns), first_round=first_round, rounds=len(hists),
+                                   substeps=steps, submodel=submodel, first_wagon=first_wagon, wagons=wagons,
+                                   brake_cylinder_pa=arr(types, 'f64', np.concatenate([h.ravel() for h in hists])
+                                                         if hists else []))
 
 
 def cylinders_from(msg: Any) -> list[tuple[int, np.ndarray]]:
-    """(state index, cylinder pressures) of every row."""
+    """(round index, cylinder pressure history (brake steps, wagons)) of every round in the message."""
     a = np.asarray(msg.brake_cylinder_pa, dtype=np.float64)
-    n = int(msg.wagons)
-    rows = a.reshape(-1, n) if n else np.zeros((0, 0))
-    return [(int(msg.first_step) + r, rows[r]) for r in range(rows.shape[0])]
+    n_r, steps, n_w = int(msg.rounds), int(msg.substeps), int(msg.wagons)
+    hists = a.reshape(n_r, steps, n_w)
+    return [(int(msg.first_round) + r, hists[r]) for r in range(n_r)]
 
 
 # ---------------------------------------------------------------- locomotives

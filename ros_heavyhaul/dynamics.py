@@ -113,7 +113,7 @@ class TrainDynamics:
         self.brake = brake_law.pack() if brake_law is not None else np.zeros(7)
         self.trac_demand = np.zeros(len(loco_index))
         self.eb_demand = np.zeros(len(loco_index))
-        self.bc_gauge_pa = np.zeros(self.wagon_index.size)
+        self.bc_gauge_pa = np.zeros((1, self.wagon_index.size))    # rows: brake steps of the round
         nc = self.n - 1
         self.max_t = np.zeros(nc)
         self.max_c = np.zeros(nc)
@@ -129,8 +129,10 @@ class TrainDynamics:
         return (self.x[:-1] - self.length[:-1]) - self.x[1:]
 
     def set_inputs(self, bc_gauge_pa: np.ndarray | None, traction_demand, brake_demand) -> None:
+        """Cylinder pressures [Pa gauge] over the round: one row per brake integration step (its end), a
+        column per wagon; a single row holds for the whole round."""
         if bc_gauge_pa is not None and self.wagon_index.size:
-            self.bc_gauge_pa = np.ascontiguousarray(bc_gauge_pa, dtype=float)
+            self.bc_gauge_pa = np.ascontiguousarray(np.atleast_2d(bc_gauge_pa), dtype=float)
         self.trac_demand = np.ascontiguousarray(traction_demand, dtype=float)
         self.eb_demand = np.ascontiguousarray(brake_demand, dtype=float)
 

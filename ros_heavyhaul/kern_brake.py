@@ -20,9 +20,10 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
                 tee, x, slide, em, stroke, cm, ce, cv, vpar, w_lo, w_hi,
                 relays, lin,
                 bc_max, brake_start, release_start, applying, releasing, bc_at_release, threshold,
-                acc):
+                bc_hist, acc):
     """``acc`` accumulates, for the owned cells, valves and ports only: [valves vented, ports out - in,
-    front face out, rear face out] in kg."""
+    front face out, rear face out] in kg. ``bc_hist[sub, j]`` gets valve j's cylinder pressure [Pa gauge]
+    at the end of step ``sub``."""
     n = m.size
     nw = x.size
     atm = ATMOSPHERE_ABS_PA
@@ -66,6 +67,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
         t_ns = t0_ns + (sub + 1) * dt_sub_ns
         for j in range(nw):
             bc = (G - 1.0) * ce[kern_valve.BC, j] / cv[kern_valve.BC, j] - atm
+            bc_hist[sub, j] = bc
             if bc > bc_max[j]:
                 bc_max[j] = bc
             if applying and brake_start[j] < 0 and bc > threshold:

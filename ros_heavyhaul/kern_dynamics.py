@@ -109,14 +109,18 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
                    track_x0, track_h, track_tab, slack_half, gears, travel, gh, gl, gu, k_lock, k_t, damp,
                    g_state, d_state, s_state, loco_idx, d_trac, d_brake, tl, wagon_idx, bc, bl,
                    f_conn, f_brake, f_trac, max_t, max_c, max_t_ns, max_c_ns, energy):
-    """n_sub semi-implicit Euler steps. ``energy`` accumulates [traction work, resistance + brake
-    dissipation, work into connections, work against grade] in J."""
+    """n_sub semi-implicit Euler steps. ``bc`` [Pa gauge] has a row per brake integration step of the round
+    (the cylinder pressures at its end); step ``sub`` uses the row ending at or after its own end.
+    ``energy`` accumulates [traction work, resistance + brake dissipation, work into connections, work
+    against grade] in J."""
     n = x.size
     acc = np.empty(n)
     f_res = np.empty(n)
     inv_m = 1.0 / m
     inv_track_h, inv_gears, inv_gh = 1.0 / track_h, 1.0 / gears, 1.0 / gh
+    rows = bc.shape[0]
     for sub in range(n_sub):
+        row = ((sub + 1) * rows - 1) // n_sub
         for i in range(n):
             acc[i] = 0.0
             f_trac[i] = 0.0
@@ -126,7 +130,7 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             f_trac[i] = loco_force(v[i], d_trac[j], d_brake[j], tl[j, :])
         for j in range(wagon_idx.size):
             i = wagon_idx[j]
-            shoe = max(bc[j] * bl[BL_AREA] - bl[BL_SPRING], 0.0) * bl[BL_RATIO] * bl[BL_EFF]
+            shoe = max(bc[row, j] * bl[BL_AREA] - bl[BL_SPRING], 0.0) * bl[BL_RATIO] * bl[BL_EFF]
             vk = abs(v[i]) * 3.6
             mu = bl[BL_MUK] * (vk + bl[BL_MUA]) / (bl[BL_MUB] * vk + bl[BL_MUA])
             f_brake[i] = shoe * mu * min(max(v[i] / V_EPS_M_S, -1.0), 1.0)

@@ -7,10 +7,12 @@ component from state k to state k+1, and reads only state-k outputs of the other
                if a locomotive's port is within its reach, eot (k) if the tail is; and the command of round k
     loco_valves reads the command of round k (lead; the remote repeats it after the radio lag)
     eot         reads the command of round k (acts after its action delay)
-    dynamics    reads every brake_j's cylinder pressures (k) and loco_valves' demands (k)
+    dynamics    reads every brake_j's cylinder pressures over round k (the end of each of its integration
+               steps: what brake_j's round k produced, so the brake force is as fresh as the brake
+               step whatever the communication step) and loco_valves' demands (k)
 
-Because no component reads anything of the same round, the result does not depend on the order in which
-the processes run: the graph and ``--inproc`` give the same numbers. The command of round k is the scripted
+Only the dynamics reads anything of the same round, and nothing reads the dynamics, so the result does not
+depend on the order in which the processes run: the graph and ``--inproc`` give the same numbers. The command of round k is the scripted
 command in force at t_k, or the user's latest command that reached the coordinator before round k began.
 """
 
@@ -87,7 +89,8 @@ class DynamicsStepper:
         return self.dyn.output(0)
 
     def round(self, k: int, t_ns: int, bc_by_submodel: dict[int, np.ndarray], loco: LocoValveOutput) -> TrainOutput:
-        bc = np.concatenate([bc_by_submodel[j] for j in sorted(bc_by_submodel)]) if bc_by_submodel else None
+        """``bc_by_submodel[j]``: sub-model j's cylinder pressures over round k, (brake steps, wagons)."""
+        bc = np.concatenate([bc_by_submodel[j] for j in sorted(bc_by_submodel)], axis=1) if bc_by_submodel else None
         self.dyn.set_inputs(bc, loco.traction_demand, loco.electric_brake_demand)
         tm = self.model.timing
         return self.dyn.advance_round(k + 1, t_ns, tm.dt_ns, tm.dynamics_substeps)
@@ -123,7 +126,7 @@ class InprocGraph:
                              prev.eot if b.needs_eot else None) for j, b in self.brakes.items()}
         loco = self.loco.round(k, t_ns, cmd)
         eot = self.eot.round(k, t_ns, cmd) if self.eot else None
-        bc = {j: o.brake_cylinder_pa for j, o in prev.brakes.items()}
+        bc = {j: o.brake_cylinder_history_pa for j, o in brakes.items()}
         train = self.dynamics.round(k, t_ns, bc, prev.loco)
         self.states = RoundStates(brakes, loco, eot, train)
         return self.states

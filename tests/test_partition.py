@@ -1,7 +1,7 @@
 """The partitioned brake model against the unsplit one (short versions; the full validation and 100 kPa
 cases over exchange steps of 1-20 ms are in benchmarks/equivalence.py). Same schedule as the graph, which
 tests/test_graph.py shows gives identical numbers. With the halo coupling (brake_submodel.py) the split
-model is the unsplit one to the last bit; a halo one integration step too narrow is not."""
+model is the unsplit one to the last bit; with too narrow a halo it is not."""
 
 from __future__ import annotations
 
@@ -49,8 +49,11 @@ def test_partitioned_equals_unsplit_exactly(exchange_ms):
     assert split["tension"] == whole["tension"] and split["compression"] == whole["compression"]
 
 
-def test_a_halo_one_step_too_narrow_is_not_exact():
-    """The exactness comes from the halo's width (4 cells per Heun step): one step short, the own cells
-    next to an interface feel the halo's closed outer end within the round."""
-    split, whole = run(4, 10.0, halo_short_by=4), run(1, 10.0)
-    assert np.max(np.abs(split["bc"] - whole["bc"])) > 0.0
+def test_a_narrow_halo_is_not_exact():
+    """The exactness comes from the halo's width (4 cells per Heun step, 40 for a 10 ms round): with a halo
+    of one step's reach the own cells next to an interface feel the halo's closed outer end. (Far outside
+    the physical wave's reach of 0.2 cells per step the scheme's numerical influence decays below
+    round-off, so a halo only a little narrower than 40 cells still happens to give identical numbers:
+    40 is what guarantees it.)"""
+    split, whole = run(4, 10.0, halo_short_by=36), run(1, 10.0)
+    assert np.max(np.abs(split["bc"] - whole["bc"])) > 1.0
