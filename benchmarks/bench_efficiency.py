@@ -3,7 +3,8 @@
     python benchmarks/bench_efficiency.py            # 30-wagon charging and braking, and the full train
 
 For each case and split it prints the state variables per sub-model (pipe cells x 3 conserved quantities +
-14 per control valve: piston, slide valve, emergency flag, cylinder stroke, mass and energy of 5 chambers),
+14 per control valve: piston, slide valve, emergency flag, cylinder stroke, mass and energy of 5 chambers;
+in brackets with the halo it integrates besides its own),
 the wall time of the whole run in one process, and the compute time of the busiest sub-model: the critical
 path when every sub-model runs in its own process on its own core, as in the graph.
 """
@@ -26,8 +27,14 @@ from ros_heavyhaul.warmup import main as warmup  # noqa: E402
 VALVE_STATES = 14
 
 
-def state_variables(stepper) -> int:
-    return 3 * stepper.sub.pipe.n + VALVE_STATES * stepper.sub.valves.cm.shape[1]
+def state_variables(stepper) -> str:
+    """Own state variables of a sub-model, and (in brackets) those it integrates with its halo."""
+    sub = stepper.sub
+    own_cells = sub.pipe.owned[1] - sub.pipe.owned[0]
+    own_valves = sub.w_own[1] - sub.w_own[0]
+    own = 3 * own_cells + VALVE_STATES * own_valves
+    total = 3 * sub.pipe.n + VALVE_STATES * sub.valves.n
+    return f"{own}" if total == own else f"{own} ({total})"
 
 
 def run(path: Path, submodels: int, sets: list[str]):

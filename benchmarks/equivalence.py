@@ -1,6 +1,6 @@
 """The partitioned brake model against the unsplit one, over the communication step.
 
-    python benchmarks/equivalence.py                       # validation_50kpa and reduction_100kpa, 1-20 ms
+    python benchmarks/equivalence.py                       # validation_50kpa and reduction_100kpa, 1-40 ms
     python benchmarks/equivalence.py --steps 10 --cases validation_50kpa
 
 For every case and exchange step it runs the scenario twice in one process (the schedule is the graph's,
@@ -8,7 +8,11 @@ so a graph run gives the same numbers; tests/test_graph.py checks that): with th
 and with ``brake.submodels=1`` (the unsplit reference at the same exchange step). It prints the largest
 brake-cylinder pressure difference over every wagon and recorded time (10 Hz) and in the per-wagon maxima,
 the largest difference in brake start time, and the relative difference of the largest tensile and
-compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %).
+compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %). A second table compares the
+unsplit model at each exchange step with the unsplit model at the smallest one: what the exchange step
+itself changes (the locomotive and EOT valve settings, the traction and electric-brake demands and the
+command times move in exchange steps; the brake pipe and valves and the dynamics integrate at 1 ms).
+Runs are cached in --out (delete it after changing the code).
 """
 
 from __future__ import annotations
@@ -44,8 +48,8 @@ def run(case: str, out: Path, sets: list[str]) -> Path:
 def compare(split: Path, whole: Path) -> dict:
     a, b = read_run(split), read_run(whole)
     ra, rb = build_report(a), build_report(b)
-    n = min(len(a.brake_t_ns), len(b.brake_t_ns))
-    bc = float(np.max(np.abs(a.bc_pa[:n] - b.bc_pa[:n]))) / 1e3
+    _, ia, ib = np.intersect1d(a.brake_t_ns, b.brake_t_ns, return_indices=True)   # samples at common times
+    bc = float(np.max(np.abs(a.bc_pa[ia] - b.bc_pa[ib]))) / 1e3
     bc_max = max(abs(x - y) for x, y in zip(ra["brake"]["wagon_bc_max_kpa"], rb["brake"]["wagon_bc_max_kpa"]))
     starts = [(x, y) for x, y in zip(ra["brake"]["wagon_brake_start_s"], rb["brake"]["wagon_brake_start_s"])]
     dt_start = max((abs(x - y) for x, y in starts if x is not None and y is not None), default=0.0)
@@ -62,7 +66,7 @@ def compare(split: Path, whole: Path) -> dict:
 def main() -> int:
     p = argparse.ArgumentParser()
     p.add_argument("--cases", default="validation_50kpa,reduction_100kpa")
-    p.add_argument("--steps", default="1,2,5,10,20", help="exchange steps [ms]")
+    p.add_argument("--steps", default="1,2,5,10,20,40", help="exchange steps [ms]")
     p.add_argument("--out", default=str(ROOT / "bags" / "equivalence"))
     p.add_argument("--jobs", type=int, default=2)
     a = p.parse_args()
@@ -90,6 +94,17 @@ def main() -> int:
             missing = f" ({c['start_missing']} wagons braked in one run only)" if c["start_missing"] else ""
             print(f"| {case} | {ms:g} ms | {c['bc_kpa']:.3f} / {c['bc_max_kpa']:.3f} kPa | {c['start_s']:.3f} s{missing} | "
                   f"{c['tension_pct']:.2f} % | {c['compression_pct']:.2f} % | {'yes' if ok else 'no'} |")
+    ref = steps[0]
+    print(f"\nThe unsplit model at each exchange step against the unsplit model at {ref:g} ms:\n")
+    print("| case | exchange step | max BC difference (10 Hz samples / per-wagon maxima) | max brake start "
+          "difference | largest tension difference | largest compression difference |")
+    print("|---|---:|---|---:|---:|---:|")
+    for case in a.cases.split(","):
+        for ms in steps[1:]:
+            c = compare(out / f"{case}_{ms:g}ms_whole", out / f"{case}_{ref:g}ms_whole")
+            missing = f" ({c['start_missing']} wagons braked in one run only)" if c["start_missing"] else ""
+            print(f"| {case} | {ms:g} ms | {c['bc_kpa']:.3f} / {c['bc_max_kpa']:.3f} kPa | {c['start_s']:.3f} s{missing} | "
+                  f"{c['tension_pct']:.2f} % | {c['compression_pct']:.2f} % |")
     return 0
 
 

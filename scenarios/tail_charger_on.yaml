@@ -25,7 +25,8 @@ brake:
   charger_delay_s: 4.0
   threshold_kpa: 10.0
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 40.0
+  window_rounds: 5
   brake_substep_ms: 1.0
   dynamics_substep_ms: 1.0
 commands:
