@@ -16,7 +16,7 @@ from .kern_gas import CP, CV, G, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, ControlValveParams, OrificeParams, area_of
 
 AR, ARR, QS, EC, BC = 0, 1, 2, 3, 4
-BC_VOLUME_STEP = 1.05     # [A] largest brake-cylinder volume ratio per integration step (piston inertia)
+BC_VOLUME_PER_MS = 1.05   # [A] largest brake-cylinder volume ratio per millisecond (piston and rigging inertia)
 
 _FIELDS = (
     "piston_area", "f_piston", "f_slide", "c_visc", "c_quad", "stab_pre", "stab_k", "stab_travel", "dec_pre",
@@ -121,6 +121,7 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
     """Advance every valve by dt with the pipe at the tees (bp_p absolute, bp_t); fills the mass and
     enthalpy flows into the pipe; returns the air valves w_lo..w_hi-1 vented to atmosphere [kg]."""
     atm, t_atm, lin = ATMOSPHERE_ABS_PA, AMBIENT_K, v[I_LIN]
+    bc_ratio = BC_VOLUME_PER_MS ** (dt / 1e-3)
     vented = 0.0
     dmc = np.zeros(5)
     dec_ = np.zeros(5)
@@ -209,7 +210,7 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
         # release stop then takes some tens of ms), and the air expands or is compressed isentropically,
         # which keeps its energy positive however large the step
         new_v = v[I_BC_V0] + v[I_BC_AREA] * target
-        new_v = min(max(new_v, cv[BC, i] / BC_VOLUME_STEP), cv[BC, i] * BC_VOLUME_STEP)
+        new_v = min(max(new_v, cv[BC, i] / bc_ratio), cv[BC, i] * bc_ratio)
         stroke[i] = (new_v - v[I_BC_V0]) / v[I_BC_AREA]
         ce[BC, i] *= (cv[BC, i] / new_v) ** (G - 1.0)
         cv[BC, i] = new_v

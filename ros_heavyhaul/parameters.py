@@ -64,7 +64,12 @@ class ControlValveParams:
     deceleration_spring_n_m: float = 1500.0
     # piston positions, measured from the release/charge position, positive towards service [A]:
     # the study's appendix gives no port timing; these are chosen so that the sequence
-    # release -> quick service I -> quick service II -> service happens in that order over the travel.
+    # release -> quick service I -> quick service II -> service happens in that order over the travel,
+    # with quick service I acting over most of the slide valve's way to the service position (1.5-5 mm):
+    # closing it at 3.5 mm (the first version) drew too little pipe air for the application to travel
+    # through a 108-wagon block fed from one end once the cylinder's dead volume is small (47 of 108 wagons
+    # applied); closing it at 6 mm (service from 7 mm) deepened the local reduction into emergency. The
+    # measured grid is in README "Where the physics stands".
     travel_service_max_m: float = 0.008
     stabilizing_travel_m: float = 0.0015     # [A] the stabilizing rod acts only near the release position
     graduating_travel_m: float = 0.0015      # [A] lost motion between piston (graduating valve) and slide valve
@@ -72,9 +77,9 @@ class ControlValveParams:
     port_ramp_m: float = 0.0005              # opening of a port over this much travel
     x_release_close_m: float = 0.001         # charging and BC exhaust close beyond this
     x_quick1_open_m: float = 0.0015          # QS stage I (BP -> QS chamber) opens
-    x_quick1_close_m: float = 0.0035         # ... and closes when the slide valve reaches service
-    x_quick2_open_m: float = 0.0035          # QS stage II (BP -> BC) opens
-    x_service_open_m: float = 0.0050         # AR -> BC service port opens
+    x_quick1_close_m: float = 0.0050         # ... and closes as the slide valve comes into service
+    x_quick2_open_m: float = 0.0050          # QS stage II (BP -> BC) opens
+    x_service_open_m: float = 0.0060         # AR -> BC service port opens
     x_accel_release_m: float = -0.0015       # accelerated release acts beyond this (towards release)
     # volumes [S]
     aux_reservoir_m3: float = 0.040
@@ -87,7 +92,11 @@ class ControlValveParams:
     bc_piston_friction_n: float = 760.0
     bc_release_spring_n_m: float = 5330.0
     bc_release_spring_preload_n: float = 1013.0
-    bc_dead_volume_m3: float = 0.0012        # [A] clearance volume at the release stop
+    bc_dead_volume_m3: float = 0.0001        # [A] clearance volume of the cylinder at the release stop, beyond the
+                                             #     valve-BC branch pipe (which the study lists: 1.23 L, below);
+                                             #     the study gives none. 1.2 L in the first version held a 50 kPa
+                                             #     single-wagon reduction at 124 kPa against TB/T 1492's 148.9
+                                             #     (0.1 L: 139 kPa)
     bc_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 2.5   # [S] 25 mm x 2.5 m valve-BC branch pipe
     ar_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 1.5   # [S] 25 mm x 1.5 m
     arr_branch_volume_m3: float = math.pi / 4 * 0.025 ** 2 * 0.5  # [S] 25 mm x 0.5 m

@@ -122,7 +122,8 @@ def test_deep_service_reduction_does_not_trip_emergency():
     bp = np.concatenate([b.brake_pipe_pa for b in last.brakes.values()])
     bc = np.concatenate([b.brake_cylinder_pa for b in last.brakes.values()])
     assert np.all(np.abs(bp - 500e3) < 5e3)                # the pipe settles at 600 - 100 kPa, not at zero
-    assert np.all((bc > 150e3) & (bc < 350e3))             # a service application, below emergency equalization
+    assert np.all((bc > 150e3) & (bc < 420e3))             # a service application, well below the 475 kPa of
+    #                                                        reservoir-cylinder equalization (full service, emergency)
 
 
 def test_air_mass_is_conserved_across_sub_model_boundaries():
