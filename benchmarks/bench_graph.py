@@ -4,10 +4,11 @@
     python benchmarks/bench_graph.py --set duration_s=100             # the whole 100 s case
     python benchmarks/bench_graph.py --scenario scenarios/test_small.yaml
 
-Per node and round (from the StepDone acknowledgements the coordinator sums): physics (inside the core),
-conversion (messages to core types and back), publish (rclpy serialization and the DDS write), wait (tick
-received until every input of the round is in), and CPU time of the process, whose rest after physics,
-conversion and publishing is the executor: taking and deserializing messages, callbacks, timers.
+Per node and round (from the StepDone acknowledgements the coordinator sums): CPU time of the node's
+executor thread inside the physics core, converting messages to core types and back, and publishing; wall
+time waiting (tick received to the window's end, less that CPU); and the CPU time of the whole process,
+whose rest after physics, conversion and publishing is the executor (waits, taking and deserializing
+messages, callbacks) and the DDS library's own threads.
 """
 
 from __future__ import annotations

@@ -154,6 +154,9 @@ class LockstepNode(Node):
         self.try_compute()
 
     def try_compute(self) -> None:
+        """Compute every round of the granted window whose inputs are in. The profile times are CPU time of
+        this (the executor's) thread, so on a busy machine they do not count time the process waited for a
+        core; the rest of the process's CPU is the executor's and the DDS threads' (StepDone.cpu_s)."""
         tick = self.tick
         if tick is None:
             return
@@ -164,28 +167,27 @@ class LockstepNode(Node):
                 return
             inputs = {t: self.inbox.pop((t, k)) for t in self.plan.inputs}
             t_ns = int(tick.t_ns) + (k - int(tick.step)) * int(tick.dt_ns)
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             outputs = self.compute(k, t_ns, self.cmd, inputs)
-            t1 = time.perf_counter()
+            t1 = time.thread_time()
             t_end = t_ns + int(tick.dt_ns)
             for topic, out in outputs:
                 if self.topic_due(topic, t_end):
                     self.pubs[topic].publish(out)
             self.window_compute_s += t1 - t0
-            self.window_publish_s += time.perf_counter() - t1
+            self.window_publish_s += time.thread_time() - t1
             self.next_k = k + 1
         self.tick = None
-        t1 = time.perf_counter()
+        t1 = time.thread_time()
         for topic, out in self.window_outputs(int(tick.step), int(tick.rounds)):
             self.pubs[topic].publish(out)
-        t2 = time.perf_counter()
-        self.window_publish_s += t2 - t1
+        self.window_publish_s += time.thread_time() - t1
         cpu = time.process_time()
         t_end = int(tick.t_ns) + int(tick.rounds) * int(tick.dt_ns)
         busy = self.window_compute_s + self.window_publish_s
         self.done_pub.publish(codec.done_msg(TYPES, last, t_end, self.get_name(), self.window_compute_s,
-                                             t2 - self.tick_wall - busy, self.physics_s, self.window_publish_s,
-                                             cpu - self.cpu_mark))
+                                             max(time.perf_counter() - self.tick_wall - busy, 0.0), self.physics_s,
+                                             self.window_publish_s, cpu - self.cpu_mark))
         self.cpu_mark = cpu
 
     def topic_due(self, topic: str, t_ns: int) -> bool:
@@ -193,10 +195,10 @@ class LockstepNode(Node):
         return topic not in self.decimated or self.dec.keep(topic, t_ns)
 
     def physics(self, fn, *args):
-        """Call into the physics core, timing it (StepDone.physics_s)."""
-        t0 = time.perf_counter()
+        """Call into the physics core, timing it (StepDone.physics_s, CPU time of this thread)."""
+        t0 = time.thread_time()
         out = fn(*args)
-        self.physics_s += time.perf_counter() - t0
+        self.physics_s += time.thread_time() - t0
         return out
 
     # ------------------------------------------------------------------ to implement
