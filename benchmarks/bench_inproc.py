@@ -1,6 +1,6 @@
 """Benchmarks (printed numbers, not timed tests).
 
-    python benchmarks/bench_inproc.py            # validation_50kpa, 100 s, whole train, one process
+    python benchmarks/bench_inproc.py            # validation_50kpa, 100 s, whole train, unsplit, one process
     python benchmarks/bench_inproc.py --ltd 3    # LTD benchmark train 3 (243 vehicles, 5000 s), one process
 
 Prints the wall time, the real-time factor and where the time goes (cProfile, top functions).
@@ -33,7 +33,9 @@ def main() -> int:
     a = p.parse_args()
     scen = ROOT / "scenarios" / (f"ltd_benchmark_train{a.ltd}.yaml" if a.ltd else "validation_50kpa.yaml")
     warmup()
-    model = build_model(load_scenario(scen, a.set))
+    # one process: the unsplit brake model (a split one in one process only adds its halos' work)
+    sets = a.set if a.ltd or any(x.startswith("brake.submodels=") for x in a.set) else ["brake.submodels=1"] + a.set
+    model = build_model(load_scenario(scen, sets))
     with tempfile.TemporaryDirectory() as d:
         prof = cProfile.Profile() if a.profile else None
         t0 = time.perf_counter()
@@ -43,7 +45,8 @@ def main() -> int:
         if prof:
             prof.disable()
         wall = time.perf_counter() - t0
-    print(f"{model.scenario['name']}: {model.consist.n_vehicles} vehicles, {meta['sim_time_s']:.0f} s simulated "
+    print(f"{model.scenario['name']}: {model.consist.n_vehicles} vehicles, {model.n_submodels} brake sub-model(s), "
+          f"{meta['sim_time_s']:.0f} s simulated "
           f"in {wall:.1f} s wall (one process, recording included): real-time factor {meta['sim_time_s'] / wall:.1f}")
     if prof:
         pstats.Stats(prof).sort_stats("tottime").print_stats(12)
