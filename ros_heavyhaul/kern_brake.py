@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from . import kern_pipe, kern_valve
-from .kern_gas import CP, G, orifice
+from .kern_gas import CP, CV, G, R, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA
 
 # columns of the relay table (one row per relay valve at a port; R_OWNED 1 = the ledger counts its flow)
@@ -37,8 +37,20 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
     hv = np.empty(nw)
     src_m = np.empty(n)
     src_e = np.empty(n)
+    # the pipe state is needed only where valves and ports act: those cells alone (exactly the operations of
+    # kern_pipe.primitives, so the numbers are the same as with the whole pipe converted)
+    cells = np.empty(nw + relays.shape[0], dtype=np.int64)
+    for j in range(nw):
+        cells[j] = tee[j]
+    for r in range(relays.shape[0]):
+        cells[nw + r] = int(relays[r, R_CELL])
     for sub in range(n_sub):
-        kern_pipe.primitives(m, q, e, vol, pvol, rho, u, p, t)
+        for c in cells:
+            rho[c] = m[c] / vol[c]
+            u[c] = q[c] / rho[c]
+            internal = e[c] - 0.5 * rho[c] * u[c] * u[c] * pvol[c]
+            t[c] = internal / (m[c] * CV)
+            p[c] = rho[c] * R * t[c]
         src_m[:] = 0.0
         src_e[:] = 0.0
         for j in range(nw):
