@@ -95,7 +95,14 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, s
     for i in range(n):
         r_, uu = rho[i + 1], u[i + 1]
         re = max(r_ * abs(uu) * diam / MU_AIR_PA_S, 1.0)
-        fd = max(64.0 / re, 0.316 / math.sqrt(math.sqrt(re)))      # laminar / Blasius
+        # Darcy factor max(laminar, Blasius); they cross at Re = 1190, so away from it only the larger one is
+        # computed (the same value max() would return)
+        if re < 1000.0:
+            fd = 64.0 / re
+        elif re > 1500.0:
+            fd = 0.316 / math.sqrt(math.sqrt(re))
+        else:
+            fd = max(64.0 / re, 0.316 / math.sqrt(math.sqrt(re)))
         h = max(hmin, fd / 8.0 * r_ * abs(uu) * CP)
         de[i] += h * math.pi * diam * dx[i] * (wall_k - t[i])
         fr[i] = fd * abs(uu) / (2.0 * diam)
