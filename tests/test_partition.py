@@ -57,3 +57,21 @@ def test_a_narrow_halo_is_not_exact():
     40 is what guarantees it.)"""
     split, whole = run(4, 10.0, halo_short_by=36), run(1, 10.0)
     assert np.max(np.abs(split["bc"] - whole["bc"])) > 1.0
+
+
+def test_a_halo_wider_than_a_neighbour_reads_several_and_stays_exact():
+    """Sub-models of two wagons (24 m, 12 cells) at 10 ms (a 40-cell halo): each halo covers several
+    neighbours on each side, read from each of them, and the split is still the unsplit model exactly."""
+    def bc_rows(n):
+        model = build_model(load_scenario(SCENARIOS / "test_small.yaml", [f"brake.submodels={n}", "duration_s=3"]))
+        g = InprocGraph(model)
+        rows = []
+        for k in range(model.timing.n_rounds):
+            st = g.round(k, model.script.at(k * model.timing.dt_ns, Command()))
+            rows.append(np.concatenate([st.brakes[j].brake_cylinder_pa for j in sorted(st.brakes)]))
+        return model, np.array(rows)
+    split_model, split = bc_rows(12)
+    assert len(split_model.halo_sources(2)) > 2                      # reaches beyond its two neighbours
+    _, whole = bc_rows(1)
+    assert split.max() > 30e3                                         # the cylinders did fill
+    assert np.array_equal(split, whole)
