@@ -103,7 +103,7 @@ class LockstepNode(Node):
         self.tick_wall = 0.0
         self.published_initial = False
         self.finished = Future()
-        self.physics_s = 0.0                 # time inside the physics core during the current round
+        self.physics_s = 0.0                 # CPU time inside the physics core during the current window
         # topics only the recorder reads go out when the recorder keeps them (and at the last state)
         self.decimated = decimated_publications(model) & set(self.pubs)
         self.dec = run_decimator(model.scenario, model.timing.dt_ns, model.timing.n_rounds)
@@ -211,7 +211,8 @@ class LockstepNode(Node):
         raise NotImplementedError
 
     def window_outputs(self, first: int, rounds: int) -> list[tuple[str, Any]]:
-        """After rounds first..first+rounds-1: the window's batches (states first+1..first+rounds)."""
+        """After rounds first..first+rounds-1: the window's batches (the loco and EOT states first+1 ..
+        first+rounds, the brake nodes' cylinder histories of rounds first .. first+rounds-1)."""
         return []
 
 
