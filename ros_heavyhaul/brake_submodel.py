@@ -49,6 +49,15 @@ def halo_sources(spans: list[SubmodelSpan], index: int, halo: int, n_cells: int)
              max(s.cell_start, me.cell_stop) < min(s.cell_stop, e1))]
 
 
+def ports_in_reach(consist: Consist, layout: PipeLayout, e0: int, e1: int) -> list[tuple[int, int]]:
+    """(1-based vehicle, train-wide cell) of every pipe port in cells e0..e1-1: the locomotives' relay valves
+    at their tee cell, the EOT and tail charger at the train's last cell."""
+    out = [(v + 1, int(layout.tee_cell[v])) for v in consist.loco_vehicles if e0 <= layout.tee_cell[v] < e1]
+    if consist.eot and e1 == layout.n_cells:
+        out.append((consist.n_vehicles, layout.n_cells - 1))
+    return out
+
+
 @dataclass
 class HaloStrip:
     """A sub-model's own state in the cells its neighbours mirror, at the end of a round: pipe cells in
@@ -140,20 +149,10 @@ class BrakeSubmodel:
         self.pipe.owned = (c0 - e0, c1 - e0)
         self.valves = ControlValves(ext.size, params.valve, params.orifice, bp_abs_pa=p0, charged=charged)
         self.valves.owned = self.w_own
-        # ports: locomotive relay valves at their tee cell, EOT/charger at the last cell of the train
-        self.port_vehicle: list[int] = []
-        self.port_cell: list[int] = []
-        self.port_owned: list[bool] = []
-        for v in range(consist.n_vehicles):
-            if consist.types[v].kind == "locomotive" and e0 <= layout.tee_cell[v] < e1:
-                self.port_vehicle.append(v + 1)
-                self.port_cell.append(int(layout.tee_cell[v]) - e0)
-                self.port_owned.append(v in span.vehicles)
-        last = consist.n_vehicles - 1
-        if consist.eot and e1 == layout.n_cells:
-            self.port_vehicle.append(last + 1)
-            self.port_cell.append(e1 - e0 - 1)
-            self.port_owned.append(last in span.vehicles)
+        ports = ports_in_reach(consist, layout, e0, e1)
+        self.port_vehicle = [v for v, _ in ports]
+        self.port_cell = [c - e0 for _, c in ports]
+        self.port_owned = [v - 1 in span.vehicles for v, _ in ports]
         self.relays: dict[int, list[RelayValve]] = {v: [] for v in self.port_vehicle}
         n = ext.size
         self.bc_max_pa = np.zeros(n)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .brake_submodel import BrakeSubmodel, halo_cells, halo_sources, reach_cells
+from .brake_submodel import BrakeSubmodel, halo_cells, halo_sources, ports_in_reach, reach_cells
 from .commands import Command, Handle
 from .draft_gear import Connections, GearCurve
 from .dynamics import AirBrakeLaw, DavisResistance, TractionLaw, TrainDynamics
@@ -264,10 +264,7 @@ class Model:
         """1-based vehicles whose pipe port (locomotive relay valve; EOT at the tail) sub-model ``index``
         integrates (its own, and those in its halo)."""
         e0, e1 = reach_cells(self.spans, index, self.halo, self.layout.n_cells)
-        out = [v + 1 for v in self.consist.loco_vehicles if e0 <= self.layout.tee_cell[v] < e1]
-        if self.consist.eot and e1 == self.layout.n_cells:
-            out.append(self.consist.n_vehicles)
-        return out
+        return [v for v, _ in ports_in_reach(self.consist, self.layout, e0, e1)]
 
     def submodel_of_vehicle(self, vehicle: int) -> int:
         """1-based sub-model holding the pipe of a 1-based vehicle."""
