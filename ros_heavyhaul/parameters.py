@@ -78,7 +78,13 @@ class ControlValveParams:
     x_release_close_m: float = 0.001         # charging and BC exhaust close beyond this
     x_quick1_open_m: float = 0.0015          # QS stage I (BP -> QS chamber) opens
     x_quick1_close_m: float = 0.0050         # ... and closes as the slide valve comes into service
-    x_quick2_open_m: float = 0.0050          # QS stage II (BP -> BC) opens
+    x_quick2_open_m: float = 0.0060          # QS stage II (BP -> BC) opens with the service port: the 120's second
+                                             #     local reduction begins as the slide valve reaches its service
+                                             #     position. Opening it 1 mm earlier (the previous version) let the
+                                             #     cylinder fill from the pipe alone while a slide valve dwelt
+                                             #     between the two ports, so the pipe air each wagon drew (128-288
+                                             #     m^3 kPa x 1e-3, measured) and its final cylinder pressure (133-160
+                                             #     kPa) depended on how fast its valve happened to move
     x_service_open_m: float = 0.0060         # AR -> BC service port opens
     x_accel_release_m: float = -0.0015       # accelerated release acts beyond this (towards release)
     # volumes [S]
@@ -112,7 +118,12 @@ class ControlValveParams:
     quick2_d_m: float = 0.0010               # [A] second-stage quick service BP -> BC: a restricted path (the
                                              #     BC stroke swallows ~1.4 m^3 kPa; a large path over-reduces the pipe locally)
     quick2_cutoff_gauge_pa: float = 60e3     # [A] local-reduction valve closes at this BC pressure
-    service_d_m: float = 0.0030              # [A] AR -> BC service port
+    service_d_m: float = 0.0022              # [A] AR -> BC service port. Calibrated with quick2_d_m against the single
+                                             #     car (TB/T 1492: 148.9 kPa after 50 kPa): the two set how much of the
+                                             #     cylinder's first 60 kPa is pipe air. 3.0 mm held 139-143 kPa; 2.2 mm
+                                             #     holds 150 kPa, and the reservoir falls slowly enough to follow the
+                                             #     pipe's local quick-service dips without undershooting them by the
+                                             #     7.6 kPa that releases a lapped valve (README "Where the physics stands")
     bc_exhaust_d_m: float = 0.0030           # [A] BC -> atmosphere in release
     accel_release_d_m: float = 0.0030        # [A] ARR -> BP through the check valve in accelerated release
     accel_release_min_bc_gauge_pa: float = 40e3  # [A] accelerated release needs BC air to hold its valve open

@@ -51,6 +51,8 @@ def test_stand_service_applies_and_laps(stand):
     late = (t > 510.0) & (t < 520.0)
     # lap: the cylinder holds; the AR air re-warming after its expansion re-applies a little (< 5 kPa / 10 s)
     assert np.ptp(bc[late]) < 5e3
+    # the level: TB/T 1492 single-car data give 148.9 kPa after a 50 kPa reduction (system.md §5.1)
+    assert bc[late].mean() == pytest.approx(148.9e3, abs=10e3)
     assert bc[-1] < 10e3                                    # and releases after the release command
 
 

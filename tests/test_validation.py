@@ -1,7 +1,7 @@
 """The study's validation case (shared/docs/system.md §5.1), whole train, 100 s, unsplit, in one process
 (the graph gives the same numbers: tests/test_graph.py, tests/test_partition.py). Wagons 1..216 from the
-front. What is asserted is what the model meets; the cylinder target at wagon 216 (158 +/- 10 kPa) is not
-met (about 141 kPa here) and is deliberately not asserted: README "Where the physics stands"."""
+front. Every target of §5.1 is asserted with the study's tolerance; README "Where the physics stands" gives the
+numbers and how far single wagons move with the time step."""
 
 from __future__ import annotations
 
@@ -45,10 +45,11 @@ def test_brake_pipe_falls_first_at_wagon_1_then_2_s_and_4_s_later(validation):
     assert falls[216] - falls[1] == pytest.approx(4.0, abs=0.7)      # the EOT's action delay
 
 
-def test_cylinder_pressures_at_wagons_1_and_108_and_the_train_mean(validation):
+def test_cylinder_pressures_at_wagons_1_108_216_and_the_train_mean(validation):
     out, _ = validation
     bc = out.brake_cylinder_pa
     assert bc[0] == pytest.approx(152e3, abs=10e3)
     assert bc[107] == pytest.approx(155e3, abs=10e3)
+    assert bc[215] == pytest.approx(158e3, abs=10e3)
     assert bc.mean() == pytest.approx(148.9e3, abs=10e3)              # TB/T 1492 single-car data
     assert np.all(bc > 100e3)                                         # every wagon applied, none released
