@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from . import kern_pipe, kern_valve
-from .kern_gas import CP, CV, G, R, orifice
+from .kern_gas import CP, G, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA
 
 # columns of the relay table (one row per relay valve at a port; R_OWNED 1 = the ledger counts its flow)
@@ -37,8 +37,9 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
     hv = np.empty(nw)
     src_m = np.empty(n)
     src_e = np.empty(n)
-    # the pipe state is needed only where valves and ports act: those cells alone (exactly the operations of
-    # kern_pipe.primitives, so the numbers are the same as with the whole pipe converted)
+    work = np.empty((kern_pipe.WORK_ROWS, n + 2))
+    # the pipe state is needed only where valves and ports act: those cells alone (kern_pipe.cell_state, as the
+    # pipe step itself converts them)
     cells = np.empty(nw + relays.shape[0], dtype=np.int64)
     for j in range(nw):
         cells[j] = tee[j]
@@ -46,11 +47,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
         cells[nw + r] = int(relays[r, R_CELL])
     for sub in range(n_sub):
         for c in cells:
-            rho[c] = m[c] / vol[c]
-            u[c] = q[c] / rho[c]
-            internal = e[c] - 0.5 * rho[c] * u[c] * u[c] * pvol[c]
-            t[c] = internal / (m[c] * CV)
-            p[c] = rho[c] * R * t[c]
+            rho[c], u[c], p[c], t[c], _ = kern_pipe.cell_state(m[c], q[c], e[c], 1.0 / vol[c], pvol[c])
         src_m[:] = 0.0
         src_e[:] = 0.0
         for j in range(nw):
@@ -73,7 +70,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             src_e[c] += CP * (q_in * relays[r, R_SUP_T] - q_out * t[c])
             if relays[r, R_OWNED] > 0.5:
                 acc[1] += dt * (q_out - q_in)
-        mf, mb = kern_pipe.step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt)
+        mf, mb = kern_pipe.step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt, work)
         acc[2] -= mf
         acc[3] += mb
         t_ns = t0_ns + (sub + 1) * dt_sub_ns

@@ -10,21 +10,29 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from .kern_gas import CP, CV, G, R
 from .parameters import MU_AIR_PA_S
 
+WORK_ROWS = 24     # scratch rows of ``step``: primitives, sound speed, slopes (8), inverses (2), two stages (11), fluxes (3)
+
+
+@njit(cache=True)
+def cell_state(m, q, e, inv_vol, pvol):
+    """(rho, u, p, T, sound speed) of one cell from its conserved state, with one division."""
+    inv_m = 1.0 / m
+    rho = m * inv_vol
+    u = q * (inv_m / inv_vol)
+    t = (e - 0.5 * rho * u * u * pvol) * inv_m * (1.0 / CV)
+    p = rho * R * t
+    return rho, u, p, t, math.sqrt(G * R * t)
+
 
 @njit(cache=True)
 def primitives(m, q, e, vol, pvol, rho, u, p, t):
     for i in range(m.size):
-        rho[i] = m[i] / vol[i]
-        u[i] = q[i] / rho[i]
-        internal = e[i] - 0.5 * rho[i] * u[i] * u[i] * pvol[i]
-        t[i] = internal / (m[i] * CV)
-        p[i] = rho[i] * R * t[i]
+        rho[i], u[i], p[i], t[i], _ = cell_state(m[i], q[i], e[i], 1.0 / vol[i], pvol[i])
 
 
 @njit(cache=True)
@@ -35,10 +43,10 @@ def _minmod(a, b):
 
 
 @njit(cache=True)
-def _rusanov(rl, ul, pl, rr, ur, pr):
-    el = pl / (G - 1.0) + 0.5 * rl * ul * ul
-    er = pr / (G - 1.0) + 0.5 * rr * ur * ur
-    s = max(abs(ul) + math.sqrt(G * pl / rl), abs(ur) + math.sqrt(G * pr / rr))
+def _rusanov(rl, ul, pl, rr, ur, pr, s):
+    """Rusanov flux of the reconstructed states with the wave speed bound s (from the two cell centres)."""
+    el = pl * (1.0 / (G - 1.0)) + 0.5 * rl * ul * ul
+    er = pr * (1.0 / (G - 1.0)) + 0.5 * rr * ur * ur
     fm = 0.5 * (rl * ul + rr * ur) - 0.5 * s * (rr - rl)
     fq = 0.5 * (rl * ul * ul + pl + rr * ur * ur + pr) - 0.5 * s * (rr * ur - rl * ul)
     fe = 0.5 * (ul * (el + pl) + ur * (er + pr)) - 0.5 * s * (er - el)
@@ -46,55 +54,46 @@ def _rusanov(rl, ul, pl, rr, ur, pr):
 
 
 @njit(cache=True)
-def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm, dq, de, fr):
+def rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm, dq, de, fr, w):
     """Time derivatives of (m, q, e) and the friction rate of a segment with closed ends (end cocks: no
     mass or energy flux, pressure force only); returns the mass flow through faces ``f_lo`` and ``f_hi``
     [kg/s] (towards the rear positive; face f lies in front of cell f)."""
     n = m.size
-    rho = np.empty(n + 2)
-    u = np.empty(n + 2)
-    p = np.empty(n + 2)
-    t = np.empty(n)
-    primitives(m, q, e, vol, pvol, rho[1:-1], u[1:-1], p[1:-1], t)
-    rho[0], u[0], p[0] = rho[1], -u[1], p[1]
-    rho[n + 1], u[n + 1], p[n + 1] = rho[n], -u[n], p[n]
-    sr = np.zeros(n + 2)
-    su = np.zeros(n + 2)
-    sp = np.zeros(n + 2)
-    if order >= 2:
+    rho, u, p, t, c, sr, su, sp = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+    for i in range(n):
+        rho[i + 1], u[i + 1], p[i + 1], t[i], c[i + 1] = cell_state(m[i], q[i], e[i], inv_vol[i], pvol[i])
+    rho[0], u[0], p[0], c[0] = rho[1], -u[1], p[1], c[1]
+    rho[n + 1], u[n + 1], p[n + 1], c[n + 1] = rho[n], -u[n], p[n], c[n]
+    for i in (0, n + 1):
+        sr[i] = 0.0
+        su[i] = 0.0
+        sp[i] = 0.0
+    if order < 2:
+        sr[:] = 0.0
+        su[:] = 0.0
+        sp[:] = 0.0
+    else:
         for i in range(1, n + 1):
             sr[i] = _minmod(rho[i] - rho[i - 1], rho[i + 1] - rho[i])
             su[i] = _minmod(u[i] - u[i - 1], u[i + 1] - u[i])
             sp[i] = _minmod(p[i] - p[i - 1], p[i + 1] - p[i])
-    f_front = 0.0
-    f_rear = 0.0
-    for i in range(n):
-        dm[i] = src_m[i]
-        dq[i] = 0.0
-        de[i] = src_e[i]
-    for f in range(n + 1):            # face f between extended cells f and f+1
+    fm, fq, fe = w[21], w[22], w[23]      # fluxes through face f, between extended cells f and f+1
+    fm[0], fq[0], fe[0] = 0.0, p[1], 0.0   # closed ends: pressure force only
+    fm[n], fq[n], fe[n] = 0.0, p[n], 0.0
+    for f in range(1, n):
         a, b = f, f + 1
-        rl, ul, pl = rho[a] + 0.5 * sr[a], u[a] + 0.5 * su[a], p[a] + 0.5 * sp[a]
-        rr, ur, pr = rho[b] - 0.5 * sr[b], u[b] - 0.5 * su[b], p[b] - 0.5 * sp[b]
-        if f == 0 or f == n:
-            fm, fq, fe = 0.0, (p[1] if f == 0 else p[n]), 0.0
-        else:
-            fm, fq, fe = _rusanov(rl, ul, pl, rr, ur, pr)
-        if f == f_lo:
-            f_front = area * fm
-        if f == f_hi:
-            f_rear = area * fm
-        if a >= 1:                    # flux leaves real cell a-1
-            dm[a - 1] -= area * fm
-            dq[a - 1] -= fq / dx[a - 1]
-            de[a - 1] -= area * fe
-        if b <= n:                    # flux enters real cell b-1
-            dm[b - 1] += area * fm
-            dq[b - 1] += fq / dx[b - 1]
-            de[b - 1] += area * fe
-    for i in range(n):
+        fm[f], fq[f], fe[f] = _rusanov(rho[a] + 0.5 * sr[a], u[a] + 0.5 * su[a], p[a] + 0.5 * sp[a],
+                                       rho[b] - 0.5 * sr[b], u[b] - 0.5 * su[b], p[b] - 0.5 * sp[b],
+                                       max(abs(u[a]) + c[a], abs(u[b]) + c[b]))
+    re_k = diam / MU_AIR_PA_S
+    fr_k = 1.0 / (2.0 * diam)
+    wall_area_k = math.pi * diam
+    for i in range(n):                    # real cell i: in through face i, out through face i+1
+        dm[i] = (src_m[i] + area * fm[i]) - area * fm[i + 1]
+        dq[i] = fq[i] * inv_dx[i] - fq[i + 1] * inv_dx[i]
+        de_i = (src_e[i] + area * fe[i]) - area * fe[i + 1]
         r_, uu = rho[i + 1], u[i + 1]
-        re = max(r_ * abs(uu) * diam / MU_AIR_PA_S, 1.0)
+        re = max(r_ * abs(uu) * re_k, 1.0)
         # Darcy factor max(laminar, Blasius); they cross at Re = 1190, so away from it only the larger one is
         # computed (the same value max() would return)
         if re < 1000.0:
@@ -104,31 +103,36 @@ def rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, s
         else:
             fd = max(64.0 / re, 0.316 / math.sqrt(math.sqrt(re)))
         h = max(hmin, fd / 8.0 * r_ * abs(uu) * CP)
-        de[i] += h * math.pi * diam * dx[i] * (wall_k - t[i])
-        fr[i] = fd * abs(uu) / (2.0 * diam)
-    return f_front, f_rear
+        de[i] = de_i + h * wall_area_k * dx[i] * (wall_k - t[i])
+        fr[i] = fd * abs(uu) * fr_k
+    return area * fm[f_lo], area * fm[f_hi]
 
 
 @njit(cache=True)
-def step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt):
+def step(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt, work):
     """One Heun (order 2) or Euler (order 1) step in place; returns the mass [kg] through faces ``f_lo``
-    and ``f_hi`` during the step (towards the rear positive). Friction is applied semi-implicitly."""
+    and ``f_hi`` during the step (towards the rear positive). Friction is applied semi-implicitly.
+    ``work`` is scratch space of shape (WORK_ROWS, n + 2), allocated once by the caller."""
     n = m.size
-    dm1, dq1, de1, fr1 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    ff1, fb1 = rates(m, q, e, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm1, dq1, de1, fr1)
+    inv_vol, inv_dx = work[8, :n], work[9, :n]
+    for i in range(n):
+        inv_vol[i] = 1.0 / vol[i]
+        inv_dx[i] = 1.0 / dx[i]
+    dm1, dq1, de1, fr1 = work[10, :n], work[11, :n], work[12, :n], work[13, :n]
+    ff1, fb1 = rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm1, dq1, de1, fr1, work)
     if order < 2:
         for i in range(n):
             m[i] += dt * dm1[i]
             q[i] = (q[i] + dt * dq1[i]) / (1.0 + dt * fr1[i])
             e[i] += dt * de1[i]
         return dt * ff1, dt * fb1
-    m1, q1, e1 = np.empty(n), np.empty(n), np.empty(n)
+    m1, q1, e1 = work[14, :n], work[15, :n], work[16, :n]
     for i in range(n):
         m1[i] = m[i] + dt * dm1[i]
         q1[i] = (q[i] + dt * dq1[i]) / (1.0 + dt * fr1[i])
         e1[i] = e[i] + dt * de1[i]
-    dm2, dq2, de2, fr2 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    ff2, fb2 = rates(m1, q1, e1, vol, pvol, dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm2, dq2, de2, fr2)
+    dm2, dq2, de2, fr2 = work[17, :n], work[18, :n], work[19, :n], work[20, :n]
+    ff2, fb2 = rates(m1, q1, e1, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dm2, dq2, de2, fr2, work)
     for i in range(n):
         m[i] += 0.5 * dt * (dm1[i] + dm2[i])
         q[i] = (q[i] + 0.5 * dt * (dq1[i] + dq2[i])) / (1.0 + 0.5 * dt * (fr1[i] + fr2[i]))

@@ -9,7 +9,8 @@ Equations (per unit pipe length, area A, hydraulic diameter D):
 with e = rho (cv T + u^2/2), Darcy friction f = max(64/Re, 0.316 Re^-1/4) and the Reynolds analogy
 h = max(h_min, f/8 rho |u| cp). Side volumes (tee branches) add capacity to a cell's mass and energy
 but carry no momentum. Scheme: Rusanov (local Lax-Friedrichs) face fluxes, optional MUSCL minmod
-reconstruction of (rho, u, p) with Heun (RK2) time stepping; friction is applied semi-implicitly.
+reconstruction of (rho, u, p) with Heun (RK2) time stepping; friction is applied semi-implicitly. The
+Rusanov wave-speed bound max(|u| + c) is taken from the two cell centres next to the face.
 The scheme is compiled (``kern_pipe.py``); this class holds the state.
 Both ends are closed end cocks (mirror ghost cells). A brake sub-model's segment carries, besides its own
 cells, copies of its neighbours' cells next to it (the halo, ``brake_submodel.py``).
@@ -73,6 +74,7 @@ class PipeSegment:
     def advance(self, dt_s: float, src_mass_kg_s: np.ndarray, src_energy_w: np.ndarray) -> None:
         """One time step with side sources (kg/s, W) held constant over the step."""
         mf, mb = kern_pipe.step(*self.kernel_args(), np.ascontiguousarray(src_mass_kg_s, dtype=float),
-                                np.ascontiguousarray(src_energy_w, dtype=float), dt_s)
+                                np.ascontiguousarray(src_energy_w, dtype=float), dt_s,
+                                np.empty((kern_pipe.WORK_ROWS, self.n + 2)))
         self.front_mass_out_kg -= mf
         self.rear_mass_out_kg += mb

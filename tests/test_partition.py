@@ -17,7 +17,7 @@ from ros_heavyhaul.schedule import InprocGraph
 
 # two 27-wagon blocks (the study's sub-model size) behind their locomotives, split in 4 or not at all
 TRAIN = ["train.formation=[{vehicle: HXD1}, {vehicle: C80, count: 27}, {vehicle: HXD1}, {vehicle: C80, count: 27}]",
-         "brake.remote_lag_s=1.0", "brake.eot_delay_s=2.0", "duration_s=12",
+         "brake.remote_lag_s=1.0", "brake.eot_delay_s=2.0", "duration_s=15",
          "commands.script=[{t_s: 0.5, handle: service, reduction_kpa: 100.0}, {t_s: 8.0, handle: release}]"]
 
 
