@@ -28,6 +28,10 @@ _PR_SET_PDEATHSIG = 1
 
 
 def _die_with_parent() -> None:
+    """Runs in each node process before it starts: it dies with the entry script, and SIGINT (the entry
+    script's "end the run" to the coordinator and the nodes) is not inherited as ignored, as it is when the
+    entry script itself was started in the background by a non-interactive shell (``heavyhaul run ... &``)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
     libc = ctypes.CDLL("libc.so.6", use_errno=True)
     libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
     if os.getppid() == 1:              # the parent died before prctl took effect

@@ -26,11 +26,14 @@ def physics(rep: dict) -> dict:
     return {k: v for k, v in rep.items() if k != "run"}
 
 
-def start(bag: Path, *sets: str, scenario: Path = SMALL) -> subprocess.Popen:
+def start(bag: Path, *sets: str, scenario: Path = SMALL, sigint=signal.SIG_DFL) -> subprocess.Popen:
     args = [*HEAVYHAUL, "run", str(scenario), "--bag", str(bag), "--quiet"]
     for s in sets:
         args += ["--set", s]
-    return subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT as from a terminal by default, whatever this test inherits (a background job ignores it);
+    # SIG_IGN starts the entry script as a non-interactive shell starts `heavyhaul run ... &`
+    return subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, sigint))
 
 
 def live_run_of(bag: Path, timeout_s: float = 60.0) -> dict:
@@ -102,9 +105,9 @@ def test_brake_command_reaches_a_waiting_run(tmp_path):
     assert max(v for v in rep["brake"]["wagon_bc_max_kpa"]) > 10.0
 
 
-def _failing_run(tmp_path, action, *sets):
+def _failing_run(tmp_path, action, *sets, sigint=signal.SIG_DFL):
     bag = tmp_path / "f"
-    proc = start(bag, "duration_s=60", "graph.node_timeout_s=3", *sets)
+    proc = start(bag, "duration_s=60", "graph.node_timeout_s=3", *sets, sigint=sigint)
     try:
         run = live_run_of(bag)
         wait_rounds_started(run)
@@ -132,11 +135,15 @@ def _pid_of(run, name):
     raise AssertionError(f"no process for {name}")
 
 
-def test_killed_node_fails_the_run_naming_it(tmp_path):
+@pytest.mark.parametrize("sigint", [signal.SIG_DFL, signal.SIG_IGN], ids=["terminal", "background"])
+def test_killed_node_fails_the_run_naming_it(tmp_path, sigint):
+    """Also when the entry script was started in the background (SIGINT ignored, and inherited so by its
+    children unless the launcher resets it: the coordinator then missed the launcher's "end the run" and the
+    run ended on its own 3 s timeout, naming the wrong cause)."""
     def kill(proc, run):
         import os
         os.kill(_pid_of(run, "brake_submodel_node"), signal.SIGKILL)
-    out, m = _failing_run(tmp_path, kill)
+    out, m = _failing_run(tmp_path, kill, sigint=sigint)
     assert "brake_" in m["error"] and "signal 9" in m["error"]
     assert "brake_" in out[1]
 
