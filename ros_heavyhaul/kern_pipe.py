@@ -15,7 +15,8 @@ from numba import njit
 from .kern_gas import CP, CV, G, R
 from .parameters import MU_AIR_PA_S
 
-WORK_ROWS = 24     # scratch rows of ``step``: primitives, sound speed, slopes (8), inverses (2), two stages (11), fluxes (3)
+# scratch rows of ``step``: primitives, sound speed, slopes (8), inverses (2), two stages (11), face fluxes (3)
+WORK_ROWS = 24
 
 
 @njit(cache=True)
@@ -64,15 +65,15 @@ def rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f
         rho[i + 1], u[i + 1], p[i + 1], t[i], c[i + 1] = cell_state(m[i], q[i], e[i], inv_vol[i], pvol[i])
     rho[0], u[0], p[0], c[0] = rho[1], -u[1], p[1], c[1]
     rho[n + 1], u[n + 1], p[n + 1], c[n + 1] = rho[n], -u[n], p[n], c[n]
-    for i in (0, n + 1):
-        sr[i] = 0.0
-        su[i] = 0.0
-        sp[i] = 0.0
     if order < 2:
         sr[:] = 0.0
         su[:] = 0.0
         sp[:] = 0.0
     else:
+        for i in (0, n + 1):             # ghost cells: no slope
+            sr[i] = 0.0
+            su[i] = 0.0
+            sp[i] = 0.0
         for i in range(1, n + 1):
             sr[i] = _minmod(rho[i] - rho[i - 1], rho[i + 1] - rho[i])
             su[i] = _minmod(u[i] - u[i - 1], u[i + 1] - u[i])
@@ -85,15 +86,15 @@ def rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f
         fm[f], fq[f], fe[f] = _rusanov(rho[a] + 0.5 * sr[a], u[a] + 0.5 * su[a], p[a] + 0.5 * sp[a],
                                        rho[b] - 0.5 * sr[b], u[b] - 0.5 * su[b], p[b] - 0.5 * sp[b],
                                        max(abs(u[a]) + c[a], abs(u[b]) + c[b]))
-    re_k = diam / MU_AIR_PA_S
-    fr_k = 1.0 / (2.0 * diam)
-    wall_area_k = math.pi * diam
+    re_per_mass_flux_m2_s_kg = diam / MU_AIR_PA_S
+    inv_2d_per_m = 1.0 / (2.0 * diam)
+    perimeter_m = math.pi * diam
     for i in range(n):                    # real cell i: in through face i, out through face i+1
         dm[i] = (src_m[i] + area * fm[i]) - area * fm[i + 1]
         dq[i] = fq[i] * inv_dx[i] - fq[i + 1] * inv_dx[i]
         de_i = (src_e[i] + area * fe[i]) - area * fe[i + 1]
         r_, uu = rho[i + 1], u[i + 1]
-        re = max(r_ * abs(uu) * re_k, 1.0)
+        re = max(r_ * abs(uu) * re_per_mass_flux_m2_s_kg, 1.0)
         # Darcy factor max(laminar, Blasius); they cross at Re = 1190, so away from it only the larger one is
         # computed (the same value max() would return)
         if re < 1000.0:
@@ -103,8 +104,8 @@ def rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, hmin, wall_k, order, f
         else:
             fd = max(64.0 / re, 0.316 / math.sqrt(math.sqrt(re)))
         h = max(hmin, fd / 8.0 * r_ * abs(uu) * CP)
-        de[i] = de_i + h * wall_area_k * dx[i] * (wall_k - t[i])
-        fr[i] = fd * abs(uu) * fr_k
+        de[i] = de_i + h * perimeter_m * dx[i] * (wall_k - t[i])
+        fr[i] = fd * abs(uu) * inv_2d_per_m
     return area * fm[f_lo], area * fm[f_hi]
 
 
