@@ -82,7 +82,7 @@ class ControlValveParams:
                                              #     local reduction begins as the slide valve reaches its service
                                              #     position. Opening it 1 mm earlier (the previous version) let the
                                              #     cylinder fill from the pipe alone while a slide valve dwelt
-                                             #     between the two ports, so the pipe air each wagon drew (128-288
+                                             #     between the two ports, so the pipe air each wagon drew (127-295
                                              #     m^3 kPa x 1e-3, measured) and its final cylinder pressure (133-160
                                              #     kPa) depended on how fast its valve happened to move
     x_service_open_m: float = 0.0060         # AR -> BC service port opens
@@ -116,12 +116,14 @@ class ControlValveParams:
     quick1_d_m: float = 0.0029               # [S] orifice II taken as the first-stage quick-service feed
     quick1_vent_d_m: float = 0.0008          # [A] QS chamber vent to atmosphere
     quick2_d_m: float = 0.0010               # [A] second-stage quick service BP -> BC: a restricted path (the
-                                             #     BC stroke swallows ~1.4 m^3 kPa; a large path over-reduces the pipe locally)
+                                             #     BC stroke swallows ~1.4 m^3 kPa; a large path over-reduces the pipe locally);
+                                             #     calibrated with service_d_m below
     quick2_cutoff_gauge_pa: float = 60e3     # [A] local-reduction valve closes at this BC pressure
     service_d_m: float = 0.0022              # [A] AR -> BC service port. Calibrated with quick2_d_m against the single
                                              #     car (TB/T 1492: 148.9 kPa after 50 kPa): the two set how much of the
-                                             #     cylinder's first 60 kPa is pipe air. 3.0 mm held 139-143 kPa; 2.2 mm
-                                             #     holds 150 kPa, and the reservoir falls slowly enough to follow the
+                                             #     cylinder's first 60 kPa is pipe air. With 3.0 mm the single car held
+                                             #     139-144 kPa (QS II 1.0-1.2 mm; larger bores released train wagons);
+                                             #     2.2 mm with 1.0 mm holds 150 kPa, and the reservoir falls slowly enough to follow the
                                              #     pipe's local quick-service dips without undershooting them by the
                                              #     7.6 kPa that releases a lapped valve (README "Where the physics stands")
     bc_exhaust_d_m: float = 0.0030           # [A] BC -> atmosphere in release
