@@ -22,6 +22,7 @@ import numpy as np
 from .commands import Command, Handle
 from . import kern_brake
 from .control_valve import ControlValves
+from .kern_valve import N_CHAMBERS
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, BrakeSystemParams, area_of
 from .pipe import PipeSegment
 from .train import Consist, PipeLayout, SubmodelSpan
@@ -75,7 +76,7 @@ class HaloStrip:
     slide_m: np.ndarray
     bc_stroke_m: np.ndarray
     emergency: np.ndarray           # uint8 (1 = tripped)
-    chamber_mass_kg: np.ndarray     # (5, n) flattened, rows kern_valve.AR, ARR, QS, EC, BC
+    chamber_mass_kg: np.ndarray     # (N_CHAMBERS, n) flattened, rows kern_valve.AR, ARR, QS, EC, BC, Z3
     chamber_energy_j: np.ndarray
     chamber_volume_m3: np.ndarray
 
@@ -196,7 +197,7 @@ class BrakeSubmodel:
         nw = strip.wagon.size
         for arr_, flat in ((va.cm, strip.chamber_mass_kg), (va.ce, strip.chamber_energy_j),
                            (va.cv, strip.chamber_volume_m3)):
-            arr_[:, dst_w] = flat.reshape(5, nw)[:, src_w]
+            arr_[:, dst_w] = flat.reshape(N_CHAMBERS, nw)[:, src_w]
 
     def _halo_map(self, strip: HaloStrip) -> tuple[np.ndarray, ...]:
         e0, e1 = self.cells

@@ -10,10 +10,11 @@ Model (first version; see README "Brake model"):
   laps the valve, and releasing needs the larger force that moves the slide valve back. Viscous and
   quadratic damping; the piston mass (0.9 kg) gives m/c = 0.4 ms, far below the step, so the inertial
   term is dropped (quasi-steady velocity).
-- Ports follow the slide valve and open over ``port_ramp_m`` of travel: release (charging BP->AR, BP->ARR, BC exhaust), quick
+- Ports follow the slide valve and open over ``port_ramp_m`` of travel: release (charging BP->AR, BP->ARR, BC -> Z3), quick
   service I (BP -> QS chamber, which vents through a small hole), quick service II (BP -> BC until the
   BC reaches the local-reduction cut-off), service (AR -> BC), accelerated release (ARR -> BP while the
-  BC still holds air).
+  cylinder's exhaust, passing from the release port through the 65 mL Z3 chamber to the exhaust choke,
+  holds Z3 above the valve's opening pressure).
 - Emergency valve: an emergency chamber follows BP through a choke; a fall fast enough to open the trip
   differential latches the valve: BP vented locally, BC filled fast to the stage pressure, then slowly.
 - Brake cylinder: a piston against release spring preload + stiffness with Coulomb friction (quasi-static
@@ -29,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import kern_valve
-from .kern_valve import AR, ARR, BC, EC, QS
+from .kern_valve import AR, ARR, BC, EC, N_CHAMBERS, QS, Z3
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, CV_AIR_J_KGK, GAMMA_AIR, R_AIR_J_KGK, ControlValveParams, OrificeParams
 
 
@@ -40,13 +41,15 @@ class ControlValves:
         self.vp = vp
         self.vpar = kern_valve.pack(vp, op)
         p_res = bp_abs_pa if charged else ATMOSPHERE_ABS_PA
-        vols = np.zeros((5, n))
+        vols = np.zeros((N_CHAMBERS, n))
         vols[AR] = vp.aux_reservoir_m3 + vp.ar_branch_volume_m3
         vols[ARR] = vp.accel_release_reservoir_m3 + vp.arr_branch_volume_m3
         vols[QS] = vp.quick_service_chamber_m3
         vols[EC] = vp.emergency_chamber_m3
         vols[BC] = vp.bc_dead_volume_m3 + vp.bc_branch_volume_m3
-        p0 = np.array([p_res, p_res, ATMOSPHERE_ABS_PA, p_res, ATMOSPHERE_ABS_PA])[:, None] * np.ones((1, n))
+        vols[Z3] = vp.z3_chamber_m3
+        p0 = np.full((N_CHAMBERS, n), ATMOSPHERE_ABS_PA)       # QS, BC and Z3 start empty
+        p0[[AR, ARR, EC]] = p_res
         self.cv = vols
         self.cm = p0 * vols / (R_AIR_J_KGK * AMBIENT_K)
         self.ce = self.cm * CV_AIR_J_KGK * AMBIENT_K

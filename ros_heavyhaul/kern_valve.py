@@ -2,7 +2,7 @@
 
 Chambers are rows of ``cm`` (mass [kg]), ``ce`` (internal energy [J]) and ``cv`` (volume [m^3]):
 AR auxiliary reservoir, ARR accelerated-release reservoir, QS quick-service chamber, EC emergency
-chamber, BC brake cylinder. Every orifice flow carries the enthalpy of its upstream side.
+chamber, BC brake cylinder, Z3 the accelerated-release valve's chamber on the cylinder's exhaust path. Every orifice flow carries the enthalpy of its upstream side.
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ from numba import njit
 from .kern_gas import CP, CV, G, orifice
 from .parameters import AMBIENT_K, ATMOSPHERE_ABS_PA, ControlValveParams, OrificeParams, area_of
 
-AR, ARR, QS, EC, BC = 0, 1, 2, 3, 4
+AR, ARR, QS, EC, BC, Z3 = 0, 1, 2, 3, 4, 5
+N_CHAMBERS = 6
 BC_VOLUME_PER_MS = 1.05   # [A] largest brake-cylinder volume ratio per millisecond (piston and rigging inertia)
 
 _FIELDS = (
@@ -23,7 +24,7 @@ _FIELDS = (
     "dec_k", "x_max", "x_min", "grad", "ramp", "x_rel", "x_q1o", "x_q1c", "x_q2", "x_srv", "x_acc",
     "a_chg", "a_arrc", "a_q1", "a_q1v", "a_q2", "a_srv", "a_exh", "a_acc", "a_ecc", "a_ev", "a_ef", "a_es",
     "q2_cut", "acc_min", "em_trip", "em_stage", "bc_area", "bc_fric", "bc_k", "bc_pre", "bc_stroke",
-    "bc_v0", "tau", "lin")
+    "bc_v0", "tau", "lin", "a_rel")
 # indices into the packed parameter vector (numba reads them as compile-time constants)
 I_PISTON_AREA = 0
 I_F_PISTON = 1
@@ -69,6 +70,7 @@ I_BC_STROKE = 40
 I_BC_V0 = 41
 I_TAU = 42
 I_LIN = 43
+I_A_REL = 44
 
 
 def pack(vp: ControlValveParams, op: OrificeParams) -> np.ndarray:
@@ -85,11 +87,11 @@ def pack(vp: ControlValveParams, op: OrificeParams) -> np.ndarray:
         a_q1=a(vp.quick1_d_m), a_q1v=a(vp.quick1_vent_d_m), a_q2=a(vp.quick2_d_m), a_srv=a(vp.service_d_m),
         a_exh=a(vp.bc_exhaust_d_m), a_acc=a(vp.accel_release_d_m), a_ecc=a(vp.emergency_choke_d_m),
         a_ev=a(vp.emergency_vent_d_m), a_ef=a(vp.emergency_fast_d_m), a_es=a(vp.emergency_slow_d_m),
-        q2_cut=vp.quick2_cutoff_gauge_pa, acc_min=vp.accel_release_min_bc_gauge_pa, em_trip=vp.emergency_trip_pa,
+        q2_cut=vp.quick2_cutoff_gauge_pa, acc_min=vp.accel_release_min_z3_gauge_pa, em_trip=vp.emergency_trip_pa,
         em_stage=vp.emergency_stage_gauge_pa, bc_area=vp.bc_area_m2, bc_fric=vp.bc_piston_friction_n,
         bc_k=vp.bc_release_spring_n_m, bc_pre=vp.bc_release_spring_preload_n, bc_stroke=vp.bc_stroke_m,
         bc_v0=vp.bc_dead_volume_m3 + vp.bc_branch_volume_m3, tau=vp.chamber_thermal_tau_s,
-        lin=op.linear_pressure_ratio)
+        lin=op.linear_pressure_ratio, a_rel=a(vp.bc_release_port_d_m))
     return np.array([vals[k] for k in _FIELDS], dtype=np.float64)
 
 
@@ -123,12 +125,12 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
     atm, t_atm, lin = ATMOSPHERE_ABS_PA, AMBIENT_K, v[I_LIN]
     bc_ratio = BC_VOLUME_PER_MS ** (dt / 1e-3)
     vented = 0.0
-    dmc = np.zeros(5)
-    dec_ = np.zeros(5)
-    pc = np.empty(5)
-    tc = np.empty(5)
+    dmc = np.zeros(N_CHAMBERS)
+    dec_ = np.zeros(N_CHAMBERS)
+    pc = np.empty(N_CHAMBERS)
+    tc = np.empty(N_CHAMBERS)
     for i in range(x.size):
-        for c in range(5):
+        for c in range(N_CHAMBERS):
             pc[c] = (G - 1.0) * ce[c, i] / cv[c, i]
             tc[c] = ce[c, i] / (cm[c, i] * CV)
             dmc[c] = 0.0
@@ -155,7 +157,8 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
         quick1 = _ramp(s, v[I_X_Q1O], w) * (1.0 - _ramp(s, v[I_X_Q1C], w)) * (1.0 if vel > 0.0 else 0.0)
         quick2 = _ramp(s, v[I_X_Q2], w) * (1.0 if bc_g < v[I_Q2_CUT] else 0.0)
         service = _ramp(s, v[I_X_SRV], w) * grad_open
-        accel = (1.0 - _ramp(s, v[I_X_ACC], w)) * (1.0 if bc_g > v[I_ACC_MIN] else 0.0)
+        # accelerated release: its valve is held open by the Z3 chamber, which the cylinder's exhaust fills
+        accel = (1.0 - _ramp(s, v[I_X_ACC], w)) * (1.0 if pc[Z3] - atm > v[I_ACC_MIN] else 0.0)
         # emergency valve: trips on a fast fall, resets once the pipe is recharged above its chamber
         if pc[EC] - pb > v[I_EM_TRIP]:
             em[i] = 1
@@ -170,7 +173,8 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
         q_q2 = max(orifice(pb, tb, pc[BC], tc[BC], v[I_A_Q2] * quick2, lin), 0.0)
         feed = v[I_A_SRV] * service + emf * (v[I_A_EF] if bc_g < v[I_EM_STAGE] else v[I_A_ES])
         q_srv = max(orifice(pc[AR], tc[AR], pc[BC], tc[BC], feed, lin), 0.0)
-        q_exh = orifice(pc[BC], tc[BC], atm, t_atm, v[I_A_EXH] * release * (1.0 - emf), lin)
+        q_rel = orifice(pc[BC], tc[BC], pc[Z3], tc[Z3], v[I_A_REL] * release * (1.0 - emf), lin)   # BC -> Z3
+        q_exh = orifice(pc[Z3], tc[Z3], atm, t_atm, v[I_A_EXH], lin)                              # Z3 -> air
         q_ec = orifice(pb, tb, pc[EC], tc[EC], v[I_A_ECC], lin)
         q_ev = max(orifice(pb, tb, atm, t_atm, v[I_A_EV] * emf, lin), 0.0)
         # enthalpy of each flow from its upstream side: (from, to, flow a->b, T_a, T_b)
@@ -193,7 +197,12 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
         dec_[AR] -= q_srv * CP * tc[AR]
         dmc[BC] += q_srv
         dec_[BC] += q_srv * CP * tc[AR]
-        for c, qf in ((QS, q_qv), (BC, q_exh)):     # chamber -> atmosphere (qv, exh >= 0 here)
+        tu = tc[BC] if q_rel >= 0.0 else tc[Z3]      # BC <-> Z3
+        dmc[BC] -= q_rel
+        dec_[BC] -= q_rel * CP * tu
+        dmc[Z3] += q_rel
+        dec_[Z3] += q_rel * CP * tu
+        for c, qf in ((QS, q_qv), (Z3, q_exh)):     # chamber <-> atmosphere
             tu = tc[c] if qf >= 0.0 else t_atm
             dmc[c] -= qf
             dec_[c] -= qf * CP * tu
@@ -215,7 +224,7 @@ def step(dt, bp_p, bp_t, x, slide, em, stroke, cm, ce, cv, v, w_lo, w_hi, q_pipe
         ce[BC, i] *= (cv[BC, i] / new_v) ** (G - 1.0)
         cv[BC, i] = new_v
         relax = dt / (v[I_TAU] + dt)
-        for c in range(5):
+        for c in range(N_CHAMBERS):
             cm[c, i] = max(cm[c, i] + dt * dmc[c], 1e-12)
             ce[c, i] += dt * dec_[c]
             ce[c, i] += (cm[c, i] * CV * t_atm - ce[c, i]) * relax

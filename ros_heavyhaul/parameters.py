@@ -91,7 +91,7 @@ class ControlValveParams:
     aux_reservoir_m3: float = 0.040
     accel_release_reservoir_m3: float = 0.011
     quick_service_chamber_m3: float = 0.0006
-    z3_chamber_m3: float = 65e-6             # [S] not modelled yet: the accelerated release acts on BC pressure
+    z3_chamber_m3: float = 65e-6             # [S] accelerated-release valve's chamber on the cylinder's exhaust path
     # brake cylinder [S], dead volume [A]
     bc_diameter_m: float = 0.254
     bc_stroke_m: float = 0.155
@@ -126,9 +126,12 @@ class ControlValveParams:
                                              #     2.2 mm with 1.0 mm holds 150 kPa, and the reservoir falls slowly enough to follow the
                                              #     pipe's local quick-service dips without undershooting them by the
                                              #     7.6 kPa that releases a lapped valve (README "Where the physics stands")
-    bc_exhaust_d_m: float = 0.0030           # [A] BC -> atmosphere in release
+    bc_release_port_d_m: float = 0.0040      # [A] slide-valve release port, BC -> Z3 chamber (larger than the choke
+                                             #     after it, so the choke sets the exhaust rate and Z3 follows the BC)
+    bc_exhaust_d_m: float = 0.0030           # [A] exhaust choke, Z3 chamber -> atmosphere
     accel_release_d_m: float = 0.0030        # [A] ARR -> BP through the check valve in accelerated release
-    accel_release_min_bc_gauge_pa: float = 40e3  # [A] accelerated release needs BC air to hold its valve open
+    accel_release_min_z3_gauge_pa: float = 40e3  # [A] the accelerated-release valve stays open while the cylinder's
+                                                 #     exhaust holds the Z3 chamber above this
     # emergency valve [A]: an emergency chamber follows BP through a choke; a BP fall fast enough to open a
     # differential of emergency_trip_pa trips the valve (service rates do not)
     emergency_chamber_m3: float = 0.0015

@@ -16,6 +16,6 @@ float64[] piston_m              # main piston position from release/charge, posi
 float64[] slide_m               # slide valve position [m]
 float64[] bc_stroke_m           # brake-cylinder piston stroke [m]
 uint8[] emergency               # 1 = emergency valve tripped [-]
-float64[] chamber_mass_kg       # air mass of the chambers AR, ARR, QS, EC, BC: 5 rows of one element per valve [kg]
+float64[] chamber_mass_kg       # air mass of the chambers AR, ARR, QS, EC, BC, Z3: 6 rows of one element per valve [kg]
 float64[] chamber_energy_j      # internal energy of those chambers, same layout [J]
 float64[] chamber_volume_m3     # volume of those chambers, same layout [m^3]
