@@ -2,7 +2,8 @@
 
 Chambers are rows of ``cm`` (mass [kg]), ``ce`` (internal energy [J]) and ``cv`` (volume [m^3]):
 AR auxiliary reservoir, ARR accelerated-release reservoir, QS quick-service chamber, EC emergency
-chamber, BC brake cylinder, Z3 the accelerated-release valve's chamber on the cylinder's exhaust path. Every orifice flow carries the enthalpy of its upstream side.
+chamber, BC brake cylinder, Z3 the accelerated-release valve's chamber on the cylinder's exhaust path.
+Every orifice flow carries the enthalpy of its upstream side.
 """
 
 from __future__ import annotations

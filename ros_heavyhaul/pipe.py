@@ -47,6 +47,7 @@ class PipeSegment:
         self.owned = (0, self.n)
         self.front_mass_out_kg = 0.0                  # air that left the owned cells through their front face
         self.rear_mass_out_kg = 0.0                   # air that left the owned cells through their rear face
+        self._work = np.empty((kern_pipe.WORK_ROWS, self.n + 2))   # scratch space of advance()
 
     def primitives(self):
         """(rho, u, p, T) of every cell."""
@@ -74,7 +75,6 @@ class PipeSegment:
     def advance(self, dt_s: float, src_mass_kg_s: np.ndarray, src_energy_w: np.ndarray) -> None:
         """One time step with side sources (kg/s, W) held constant over the step."""
         mf, mb = kern_pipe.step(*self.kernel_args(), np.ascontiguousarray(src_mass_kg_s, dtype=float),
-                                np.ascontiguousarray(src_energy_w, dtype=float), dt_s,
-                                np.empty((kern_pipe.WORK_ROWS, self.n + 2)))
+                                np.ascontiguousarray(src_energy_w, dtype=float), dt_s, self._work)
         self.front_mass_out_kg -= mf
         self.rear_mass_out_kg += mb
