@@ -51,7 +51,7 @@ def scenario(tmp_path, formation: str, extra: str = "") -> str:
     (tmp_path / "fleet.yaml").write_text(MY_FLEET)
     p = tmp_path / "own.yaml"
     p.write_text(f"name: own\nduration_s: 2.0\ntrain:\n  vehicle_files: [fleet.yaml]\n  formation: {formation}\n"
-                 f"brake: {{submodels: 2, remote_lag_s: 0.2, eot_delay_s: 0.4}}\nschedule: {{exchange_step_ms: 10.0}}\n"
+                 f"brake: {{submodels: 2, remote_lag_s: 0.2, eot_delay_s: 0.4}}\nschedule: {{exchange_step_ms: 20.0}}\n"
                  "commands:\n  script: [{t_s: 0.1, handle: service, reduction_kpa: 50.0}]\n" + extra)
     return p
 

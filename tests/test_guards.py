@@ -25,7 +25,7 @@ def test_load_refuses_a_brake_step_above_the_acoustic_limit():
     assert res.returncode == 2
     assert "schedule.brake_substep_ms" in res.stderr and "brake.cell_m" in res.stderr
     assert "Courant number of 1.75" in res.stderr and "at most 5.13 ms" in res.stderr
-    assert run_cli("check", SMALL, "--set", "schedule.brake_substep_ms=2", timeout=60).returncode == 0   # (5 ms: the valve limit, test_stability)
+    assert run_cli("check", SMALL, "--set", "schedule.brake_substep_ms=2", timeout=60).returncode == 0   # (10 ms with 5 m cells: the valve limit, test_stability)
 
 
 def _meta(bag):

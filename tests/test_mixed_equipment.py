@@ -32,7 +32,7 @@ def mixed(tmp_path, *sets: str, fleet: str = FLEET):
     (tmp_path / "fleet.yaml").write_text(fleet)
     p = tmp_path / "mixed.yaml"
     p.write_text(f"name: mixed\nduration_s: 60.0\ntrain:\n  vehicle_files: [fleet.yaml]\n  formation: {FORMATION}\n"
-                 "  eot: false\n  initial_speed_kmh: 0.0\nbrake: {submodels: 1}\nschedule: {exchange_step_ms: 10.0}\n"
+                 "  eot: false\n  initial_speed_kmh: 0.0\nbrake: {submodels: 1}\nschedule: {exchange_step_ms: 20.0}\n"
                  "commands:\n  script: [{t_s: 1.0, handle: service, reduction_kpa: 170.0}]\n")
     return load_scenario(p, list(sets))
 
@@ -168,7 +168,7 @@ def test_a_mixed_train_through_the_graph_equals_inproc(tmp_path):
     p = tmp_path / "mixed.yaml"
     p.write_text("name: mixed\nduration_s: 3.0\ntrain:\n  vehicle_files: [fleet.yaml]\n  formation: [{vehicle: HXD1}, "
                  "{vehicle: C80, count: 4}, {vehicle: BIGMT3, count: 4}, {vehicle: BIG, count: 2}, {vehicle: C80, "
-                 "count: 4}]\nbrake: {submodels: 3, eot_delay_s: 0.4}\nschedule: {exchange_step_ms: 10.0}\n"
+                 "count: 4}]\nbrake: {submodels: 3, eot_delay_s: 0.4}\nschedule: {exchange_step_ms: 20.0}\n"
                  "recording: {rate_hz: 20.0}\n"
                  "commands:\n  script: [{t_s: 0.2, handle: emergency}]\n")
     for mode in ("graph", "inproc"):

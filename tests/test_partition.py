@@ -1,5 +1,5 @@
 """The partitioned brake model against the unsplit one (short versions; the full validation and 100 kPa
-cases over exchange steps of 1-20 ms are in benchmarks/equivalence.py). Same schedule as the graph, which
+cases over exchange steps of 4-40 ms are in benchmarks/equivalence.py). Same schedule as the graph, which
 tests/test_graph.py shows gives identical numbers. With the halo coupling (brake_submodel.py) the split
 model is the unsplit one to the last bit; with too narrow a halo it is not."""
 
@@ -39,7 +39,7 @@ def run(submodels: int, exchange_ms: float, halo_short_by: int = 0, threads: int
             "compression": st.train.max_compression_n.max()}
 
 
-@pytest.mark.parametrize("exchange_ms", [2.0, 10.0, 20.0])
+@pytest.mark.parametrize("exchange_ms", [4.0, 20.0, 40.0])
 def test_partitioned_equals_unsplit_exactly(exchange_ms):
     split, whole = run(4, exchange_ms), run(1, exchange_ms)
     assert np.all(split["start"] > 0) and np.all(split["release"] > 0)       # every wagon applied and released
@@ -52,23 +52,23 @@ def test_partitioned_equals_unsplit_exactly(exchange_ms):
 def test_threads_change_nothing():
     """The sub-models stepped in parallel threads (the default in one process: one per core) give the numbers of
     the same split stepped one after another."""
-    threaded, serial = run(4, 10.0, threads=4), run(4, 10.0, threads=1)
+    threaded, serial = run(4, 20.0, threads=4), run(4, 20.0, threads=1)
     assert np.array_equal(threaded["bc"], serial["bc"]) and np.array_equal(threaded["start"], serial["start"])
     assert threaded["tension"] == serial["tension"] and threaded["compression"] == serial["compression"]
 
 
 def test_a_narrow_halo_is_not_exact():
-    """The exactness comes from the halo's width (4 cells per Heun step, 40 for a 10 ms round): with a halo
-    of one step's reach the own cells next to an interface feel the halo's closed outer end. (Far outside
-    the physical wave's reach of 0.2 cells per step the scheme's numerical influence decays below
-    round-off, so a halo only a little narrower than 40 cells still happens to give identical numbers:
-    40 is what guarantees it.)"""
-    split, whole = run(4, 10.0, halo_short_by=36), run(1, 10.0)
+    """The exactness comes from the halo's width (4 cells per Heun step, 20 for a 20 ms round of 4 ms steps):
+    with a halo of one step's reach the own cells next to an interface feel the halo's closed outer end. (Far
+    outside the physical wave's reach of 0.7 cells per step the scheme's numerical influence decays below
+    round-off, so a halo only a little narrower than 20 cells may still give identical numbers: 20 is what
+    guarantees it.)"""
+    split, whole = run(4, 20.0, halo_short_by=16), run(1, 20.0)
     assert np.max(np.abs(split["bc"] - whole["bc"])) > 1.0
 
 
 def test_a_halo_wider_than_a_neighbour_reads_several_and_stays_exact():
-    """Sub-models of two wagons (24 m, 12 cells) at 10 ms (a 40-cell halo): each halo covers several
+    """Sub-models of two wagons (24 m, 12 cells) at 20 ms (a 20-cell halo): each halo covers
     neighbours on each side, read from each of them, and the split is still the unsplit model exactly."""
     def bc_rows(n):
         model = build_model(load_scenario(SCENARIOS / "test_small.yaml", [f"brake.submodels={n}", "duration_s=3"]))

@@ -77,6 +77,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
     for r in range(relays.shape[0]):
         cells[nw + r] = int(relays[r, R_CELL])
     mr_p = np.empty(reservoirs.shape[0])
+    bp_iv = np.zeros(nw)                 # the pipe side of the valves' flows stays explicit (the pipe's own step)
     for sub in range(n_sub):
         acc[4] += reservoir_step(reservoirs, dt, mr_p, t_amb)
         for c in cells:
@@ -87,7 +88,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             bp_p[j] = p[tee[j]]
             bp_t[j] = t[tee[j]]
         if nw:
-            acc[0] += kern_valve.step(dt, bp_p, bp_t, x, slide, em, em_y, stroke, cm, ce, cv, vpar, w_lo, w_hi, qv, hv)
+            acc[0] += kern_valve.step(dt, bp_p, bp_t, bp_iv, x, slide, em, em_y, stroke, cm, ce, cv, vpar, w_lo, w_hi, qv, hv)
             for j in range(nw):
                 src_m[tee[j]] += qv[j]
                 src_e[tee[j]] += hv[j]
@@ -97,12 +98,22 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             span = relays[r, R_SPAN]
             open_chg = min(max((err - relays[r, R_DEAD]) / span, 0.0), 1.0)
             open_exh = min(max((-err - relays[r, R_DEAD]) / span, 0.0), 1.0)
+            # each flow as a linearized implicit step (kern_valve.implicit_flow) towards the pressure at which it
+            # stops: the valve's closing point or its supply, whichever is nearer
+            iv_c = 0.0
             q_in = 0.0
             s = int(relays[r, R_SUPPLY])
             if s >= 0:
                 q_in = max(orifice(mr_p[s], t_amb, p[c], t[c], relays[r, R_A_CHG] * open_chg, lin), 0.0)
+                stop = min(mr_p[s], atm + relays[r, R_TARGET] - relays[r, R_DEAD])
+                q_in = kern_valve.implicit_flow(q_in, stop - p[c], t_amb, iv_c, 1.0 / reservoirs[s, MR_VOLUME], dt)
                 reservoirs[s, MR_MASS] -= dt * q_in
-            q_out = max(orifice(p[c], t[c], atm, t_amb, relays[r, R_A_EXH] * open_exh + relays[r, R_A_VENT], lin), 0.0)
+            q_unit = max(orifice(p[c], t[c], atm, t_amb, 1.0, lin), 0.0)
+            q_out = kern_valve.implicit_flow(q_unit * relays[r, R_A_VENT], p[c] - atm, t[c], iv_c, 0.0, dt)
+            if open_exh > 0.0:
+                stop = atm + relays[r, R_TARGET] + relays[r, R_DEAD]
+                q_out += kern_valve.implicit_flow(q_unit * relays[r, R_A_EXH] * open_exh, p[c] - stop, t[c], iv_c,
+                                                  0.0, dt)
             src_m[c] += q_in - q_out
             src_e[c] += CP * (q_in * t_amb - q_out * t[c])
             if relays[r, R_OWNED] > 0.5:

@@ -60,11 +60,11 @@ class PipeParams:
     """Brake pipe (main pipe plus hoses) of the whole train."""
 
     inner_diameter_m: float = 0.032     # [S]/[A] not given by the study; 1 1/4 in nominal, common freight value
-    cell_target_m: float = 2.0          # [A] target cell length; ~6 cells per 12 m wagon. CFL at 1 ms: 0.18
+    cell_target_m: float = 2.0          # [A] target cell length; ~6 cells per 12 m wagon. CFL at 4 ms: 0.70
     # Acoustic Courant number c dt / dx_min the pipe scheme is allowed at load (c at ambient temperature).
     # Measured on test_small, 3 s with a 50 kPa service: 5 ms / 2 m cells (0.86) stays finite,
     # 10 ms / 2 m (1.7) and 5 ms / 0.5 m (3.4) blow up within 0.1-0.3 s. 0.9 keeps the margin of the measured
-    # stable point; the in-run state check catches what the limit does not (the valves: physics/stability.py).
+    # stable point; the in-run state check catches what the limit does not.
     max_acoustic_courant: float = 0.9
     heat_transfer_min_w_m2k: float = 5.0  # [H] natural-convection floor of the wall heat transfer
     branch_diameter_m: float = 0.025    # [S] branch pipes are 25 mm (valve side); tee branch taken alike
@@ -202,10 +202,12 @@ class ControlValveParams:
     emergency_stage_gauge_pa: float = 135e3  # [S] fast stage to about 120-150 kPa
     # thermal: reservoir air relaxes to the wall temperature with this time constant [A]
     chamber_thermal_tau_s: float = 20.0
-    # numerical [A]: a brake step is accepted at load when it cannot sustain an oscillation of a valve chamber
-    # larger than this (physics/stability.py): a tenth of the brake's 10 kPa start threshold. Limits with the
-    # defaults: BC-Z3 via the release port 2.1 ms, Z3 via the exhaust 4.0 ms, the rest above 10 ms.
-    step_chatter_tolerance_pa: float = 1000.0
+    # numerical [A]: every orifice flow of the valve is stepped as the exact decay of its linear pair
+    # (kern_valve.implicit_flow), stable at any step; the explicit step's limits it removes (physics/stability.py)
+    # were BC-Z3 via the release port 2.1 ms, Z3 via the exhaust 4.0 ms, the rest above 10 ms. A brake step is
+    # accepted at load up to the largest whose accuracy benchmarks/step_accuracy.py shows against a fine
+    # reference (docs/results.md, asserted by tests/test_step_accuracy.py)
+    max_brake_step_s: float = 5e-3
 
     @property
     def piston_area_m2(self) -> float:

@@ -1,18 +1,16 @@
-"""Explicit-step limits of the control valve's lumped chambers, checked at load (the pipe's acoustic limit is
-in ``scenario.model``).
+"""Stiffness of the control valve's lumped chambers: the explicit-step limit each chamber-orifice pair would set,
+which the kernels' flow update removes (``kern_valve.implicit_flow``).
 
 A chamber of volume V exchanging air through an orifice (mass flow q(dp)) changes its pressure at
-dp/dt = -gamma R T / V q (adiabatic; two chambers: 1/V1 + 1/V2). An explicit step of dt reverses a pressure
-difference dp, and so can sustain a two-step oscillation of that amplitude, when
-    dt gamma R T (q(dp) / dp) (1/V1 + 1/V2) >= 2.
-The orifice law's secant slope q(dp)/dp grows without bound as dp falls (subsonic flow goes as sqrt(dp), down
-to the linear range at ``linear_pressure_ratio``), so every step chatters close enough to balance; what matters
-is the amplitude. A step is accepted when it cannot sustain an oscillation larger than
-``ControlValveParams.step_chatter_tolerance_pa`` (for the sqrt law the amplitude goes as dt^2 below the limit;
-``tests/test_stability.py`` runs a chamber through it). The slope is taken at the pressure where the pair comes
-to balance: the atmosphere for the exhaust path (Z3, the release port, the quick-service vent), the set
-pressure for the pipe's chambers and the service and emergency feeds (a conservative bound for those: s grows
-with the pressure, s ~ sqrt(p / dp)).
+dp/dt = -gamma R T / V q (adiabatic; two chambers: 1/V1 + 1/V2), so the pair's difference decays at
+lam = gamma R T (q(dp) / dp) (1/V1 + 1/V2). An explicit (Euler) step of dt reverses dp, and can sustain a two-step
+oscillation, when lam dt >= 2; the orifice law's secant slope q(dp)/dp grows without bound as dp falls (subsonic
+flow goes as sqrt(dp), down to the linear range at ``linear_pressure_ratio``), so every explicit step chatters
+close enough to balance, with an amplitude that grows as dt^2. ``explicit_limits`` gives, for every pair, the
+step at which that amplitude would reach ``tolerance_pa``: the numbers that set the step when the flows were
+explicit, kept as the measure of how stiff the valve is. The kernels step each flow as the exact decay of its
+linear pair, q (1 - exp(-lam dt)) / (lam dt), which never carries a pair past balance at any step
+(``tests/test_stability.py`` runs a chamber through both).
 """
 
 from __future__ import annotations
@@ -22,6 +20,7 @@ from ros_heavyhaul.physics.constants import GAMMA_AIR, R_AIR_J_KGK
 from ros_heavyhaul.physics.parameters import AmbientParams, ControlValveParams, OrificeParams, area_of
 
 EXPLICIT_LIMIT = 2.0        # dt lambda at the explicit Euler step's stability boundary (real eigenvalue)
+TOLERANCE_PA = 1000.0       # the chatter amplitude the limits are quoted at: a tenth of the 10 kPa start threshold
 
 
 def flow_slope_kg_s_pa(cd_area_m2: float, p_up_abs_pa: float, dp_pa: float, op: OrificeParams,
@@ -31,20 +30,29 @@ def flow_slope_kg_s_pa(cd_area_m2: float, p_up_abs_pa: float, dp_pa: float, op: 
                    op.linear_pressure_ratio) / dp_pa
 
 
-def step_limit_s(cd_area_m2: float, volumes_m3: tuple[float, ...], p_up_abs_pa: float, dp_pa: float,
-                 op: OrificeParams, temperature_k: float = AmbientParams().temperature_k) -> float:
-    """Largest explicit step [s] that does not reverse a pressure difference dp between chambers of these
-    volumes joined by the orifice (a single volume: against an infinite one, the pipe or the atmosphere)."""
-    rate = (GAMMA_AIR * R_AIR_J_KGK * temperature_k * flow_slope_kg_s_pa(cd_area_m2, p_up_abs_pa, dp_pa, op,
+def decay_rate_1_s(cd_area_m2: float, volumes_m3: tuple[float, ...], p_up_abs_pa: float, dp_pa: float,
+                   op: OrificeParams, temperature_k: float = AmbientParams().temperature_k) -> float:
+    """lam [1/s]: the rate at which a pressure difference dp between chambers of these volumes joined by the
+    orifice decays (a single volume: against an infinite one, the pipe or the atmosphere)."""
+    return (GAMMA_AIR * R_AIR_J_KGK * temperature_k * flow_slope_kg_s_pa(cd_area_m2, p_up_abs_pa, dp_pa, op,
                                                                           temperature_k)
             * sum(1.0 / v for v in volumes_m3))
-    return EXPLICIT_LIMIT / rate
 
 
-def control_valve_limits(vp: ControlValveParams, op: OrificeParams, set_abs_pa: float,
-                         ambient: AmbientParams = AmbientParams()) -> list[tuple[float, str]]:
-    """(largest accepted step [s], 'what, via which orifice (its parameter)') for every chamber-orifice pair of
-    the 120-1 valve, smallest first. The brake cylinder at its smallest volume (the release stop)."""
+def step_limit_s(cd_area_m2: float, volumes_m3: tuple[float, ...], p_up_abs_pa: float, dp_pa: float,
+                 op: OrificeParams, temperature_k: float = AmbientParams().temperature_k) -> float:
+    """Largest explicit step [s] that does not reverse a pressure difference dp between the chambers."""
+    return EXPLICIT_LIMIT / decay_rate_1_s(cd_area_m2, volumes_m3, p_up_abs_pa, dp_pa, op, temperature_k)
+
+
+def explicit_limits(vp: ControlValveParams, op: OrificeParams, set_abs_pa: float,
+                    ambient: AmbientParams = AmbientParams(),
+                    tolerance_pa: float = TOLERANCE_PA) -> list[tuple[float, str]]:
+    """(explicit step [s] at which the pair would chatter at ``tolerance_pa``, 'what, via which orifice (its
+    parameter)') for every chamber-orifice pair of the 120-1 valve, smallest first. The brake cylinder at its
+    smallest volume (the release stop). The slope is taken where the pair comes to balance: the atmosphere for
+    the exhaust path (Z3, the release port, the quick-service vent), the set pressure for the pipe's chambers and
+    the service and emergency feeds."""
     cd = op.discharge_coefficient
     ar = vp.aux_reservoir_m3 + vp.ar_branch_volume_m3
     arr = vp.accel_release_reservoir_m3 + vp.arr_branch_volume_m3
@@ -64,10 +72,9 @@ def control_valve_limits(vp: ControlValveParams, op: OrificeParams, set_abs_pa: 
         ("emergency chamber via its choke", "emergency_choke_d_m", (vp.emergency_chamber_m3,), hi),
     ]
     out = []
-    tol = vp.step_chatter_tolerance_pa
     for what, key, vols, p_bal in pairs:
         d = getattr(vp, key)
         if d > 0:
-            dt = step_limit_s(cd * area_of(d), vols, p_bal + tol, tol, op, ambient.temperature_k)
+            dt = step_limit_s(cd * area_of(d), vols, p_bal + tolerance_pa, tolerance_pa, op, ambient.temperature_k)
             out.append((dt, f"{what} (valve.{key} = {d * 1e3:g} mm)"))
     return sorted(out)

@@ -18,7 +18,6 @@ from ros_heavyhaul.physics.eot import EotDevice
 from ros_heavyhaul.physics.loco_valve import LocoBrakeValves
 from ros_heavyhaul.physics.constants import GAMMA_AIR, GRAVITY_M_S2, R_AIR_J_KGK
 from ros_heavyhaul.physics.parameters import BenchmarkParams, BrakeSystemParams, ControlValveParams, LocoTractionParams
-from ros_heavyhaul.physics.stability import control_valve_limits
 from ros_heavyhaul.physics.track import Curve, Track
 from ros_heavyhaul.scenario.catalog import load_catalog
 from ros_heavyhaul.scenario.params import resolve as resolve_params
@@ -363,24 +362,16 @@ def _check_acoustic_limit(sc: Scenario, layout: PipeLayout, timing: Timing, bp: 
             f"{limit * dx_min / c_m_s * 1e3:.2f} ms or longer cells (schedule.check_stability: false skips this check)")
 
 
-def _check_valve_limit(model: Model) -> None:
-    """The control valves' chambers (of every wagon type's equipment): the brake step must not sustain a
-    chatter above the tolerance (``physics/stability.py``)."""
-    sc, timing, bp = model.scenario, model.timing, model.brake_params
+def _check_valve_step(sc: Scenario, timing: Timing, bp: BrakeSystemParams) -> None:
+    """The control valves' flows are stable at any step (``kern_valve.implicit_flow``); their accuracy is shown up
+    to ``ControlValveParams.max_brake_step_s``, and a longer step is refused."""
     dt_s = timing.dt_ns / timing.brake_substeps * 1e-9
-    set_abs_pa = sc.brake.set_pressure_kpa * 1e3 + bp.ambient.pressure_abs_pa
-    type_valves = {model.vehicle_names[v]: vp for v, vp in zip(model.consist.wagon_vehicles, model.wagon_valves())}
-    limits = []
-    for name, vp in type_valves.items():
-        limit_s, what = control_valve_limits(vp, bp.orifice, set_abs_pa, bp.ambient)[0]
-        limits.append((limit_s, what if vp == bp.valve else f"{what} of the {name} wagons"))
-    limit_s, what = min(limits)
-    if dt_s > limit_s:
+    limit_s = bp.valve.max_brake_step_s
+    if dt_s > limit_s * (1.0 + 1e-9):
         raise ModelError(
-            f"{sc.file}: schedule.brake_substep_ms = {sc.schedule.brake_substep_ms:g} ms is above the control valve's "
-            f"explicit-step limit {limit_s * 1e3:.2f} ms for the {what}: it would sustain an oscillation above "
-            f"{bp.valve.step_chatter_tolerance_pa / 1e3:g} kPa there; use a brake step of at most "
-            f"{limit_s * 1e3:.2f} ms (schedule.check_stability: false skips this check)")
+            f"{sc.file}: schedule.brake_substep_ms = {sc.schedule.brake_substep_ms:g} ms is above the longest brake "
+            f"step whose accuracy is shown ({limit_s * 1e3:g} ms, valve.max_brake_step_s; benchmarks/"
+            "step_accuracy.py): use a brake step of at most that (schedule.check_stability: false skips this check)")
 
 
 def load_policy(spec: str, settings: dict, where: str):
@@ -493,7 +484,7 @@ def build_model(sc: Scenario) -> Model:
                    for t in consist.types if t.draft_gear})
     if sc.brake.enabled and n_wagons and sc.schedule.check_stability:
         _check_acoustic_limit(sc, layout, timing, bp)
-        _check_valve_limit(model)
+        _check_valve_step(sc, timing, bp)
     if sc.driver.policy:
         model.make_driver()              # refuse a policy that does not load or build, before anything runs
     if model.brake_enabled and not all(consist.types[v].has_control_valve for v in consist.wagon_vehicles):

@@ -118,12 +118,13 @@ class BrakeSection:
 
 @section
 class ScheduleSection:
-    exchange_step_ms: float = spec(10.0, 0.1, 1000.0, doc="lockstep communication step")
+    exchange_step_ms: float = spec(20.0, 0.1, 1000.0, doc="lockstep communication step")
     window_rounds: int = spec(10, 1, 100000, doc="graph: rounds the coordinator grants at a time (a user's "
                                                  "driver command takes effect at the next window)")
-    brake_substep_ms: float = spec(1.0, 0.01, 100.0, doc="brake integration step")
+    brake_substep_ms: float = spec(4.0, 0.01, 100.0, doc="brake integration step (pipe, valves, ports)")
     dynamics_substep_ms: float = spec(1.0, 0.01, 100.0, doc="dynamics integration step")
-    check_stability: bool = spec(True, doc="refuse a brake step above the pipe's acoustic limit at load "
+    check_stability: bool = spec(True, doc="refuse a brake step above the pipe's acoustic limit or the valves' "
+                                           "shown accuracy (valve.max_brake_step_s) at load "
                                            "(false for experiments: the in-run state check still stops a "
                                            "blow-up)")
 

@@ -15,7 +15,7 @@ brake:
   submodels: 2
   charged: true
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 20.0
 commands:
   script:
     - {t_s: 1.0, handle: service, reduction_kpa: 100.0}

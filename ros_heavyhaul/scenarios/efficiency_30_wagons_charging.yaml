@@ -15,7 +15,7 @@ brake:
   submodels: 2
   charged: false
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 20.0
 commands:
   script:
     - {t_s: 0.0, handle: release}

@@ -26,7 +26,7 @@ brake:
 schedule:
   exchange_step_ms: 40.0
   window_rounds: 5
-  brake_substep_ms: 1.0
+  brake_substep_ms: 4.0
   dynamics_substep_ms: 1.0
 commands:
   script:

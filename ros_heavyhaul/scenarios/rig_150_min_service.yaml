@@ -14,7 +14,7 @@ train:
 brake:
   submodels: 1
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 20.0
   window_rounds: 20
 commands:
   script:

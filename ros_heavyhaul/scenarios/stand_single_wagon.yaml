@@ -13,7 +13,7 @@ brake:
   submodels: 1
   charged: false
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 20.0
 commands:
   script:
     - {t_s: 0.0, handle: release}

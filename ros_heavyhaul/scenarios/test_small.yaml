@@ -15,7 +15,7 @@ brake:
   remote_lag_s: 0.2
   eot_delay_s: 0.4
 schedule:
-  exchange_step_ms: 10.0
+  exchange_step_ms: 20.0
 commands:
   script:
     - {t_s: 0.1, handle: service, reduction_kpa: 50.0, electric_brake: 0.5}
