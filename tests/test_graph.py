@@ -19,6 +19,7 @@ from ros_heavyhaul.analysis.report import report_bag
 
 pytestmark = pytest.mark.graph
 SMALL = SCENARIOS / "test_small.yaml"
+ROUND_S = yaml.safe_load(SMALL.read_text())["schedule"]["exchange_step_ms"] * 1e-3
 
 
 def physics(rep: dict) -> dict:
@@ -122,7 +123,7 @@ def _failing_run(tmp_path, action, *sets, sigint=signal.SIG_DFL):
     m = meta(bag)                                  # the bag is closed and readable
     assert m["status"] == "failed" and 0 < m["completed_rounds"] < m["rounds"]
     rep = report_bag(bag)
-    assert rep["sim_time_s"] == pytest.approx(m["completed_rounds"] * 0.01)
+    assert rep["sim_time_s"] == pytest.approx(m["completed_rounds"] * ROUND_S)
     assert len(rep["couplers"]["max_tension_kn"]) == 25
     return out, m
 

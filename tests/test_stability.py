@@ -1,14 +1,13 @@
-"""The control valve's chamber flows (physics/stability.py, kern_valve.implicit_flow): an explicit step chatters
-beyond the pair's explicit limit, the kernels' flow update does not at any step and is exact for a linear pair;
-the load check refuses a step beyond the valves' shown accuracy and names the keys."""
-
-import math
+"""The control valve's chamber flows (physics/stability.py, kern_valve.exhaust_path): an explicit step chatters
+beyond a pair's explicit limit; the kernels' implicit exhaust path does not at any step and passes the cylinder's
+air at the fine step's rate; every pair left explicit is stable beyond the longest accepted step; the load check
+refuses a step beyond the valves' shown accuracy and names the keys."""
 
 import pytest
 
 from conftest import SCENARIOS
 from ros_heavyhaul.physics.kern_gas import orifice
-from ros_heavyhaul.physics.kern_valve import implicit_flow
+from ros_heavyhaul.physics.kern_valve import exhaust_path
 from ros_heavyhaul.physics.constants import GAMMA_AIR, R_AIR_J_KGK
 from ros_heavyhaul.physics.parameters import AmbientParams, ControlValveParams, OrificeParams, area_of
 from ros_heavyhaul.physics.stability import TOLERANCE_PA, explicit_limits, step_limit_s
@@ -19,13 +18,13 @@ AMBIENT_K, ATMOSPHERE_ABS_PA = AmbientParams().temperature_k, AmbientParams().pr
 
 def blowdown(dt_s: float, volume_m3: float, cd_area_m2: float, op: OrificeParams, implicit: bool) -> list[float]:
     """|p - p_atm| after every step of 1 s of a chamber blowing down from 300 kPa gauge to the atmosphere
-    (adiabatic, as the limit assumes), the flow explicit or as the kernels take it."""
+    (adiabatic, as the limit assumes), the flow explicit or as the kernels take the Z3 chamber's exhaust."""
     p, atm, t = ATMOSPHERE_ABS_PA + 300e3, ATMOSPHERE_ABS_PA, AMBIENT_K
     out = []
     for _ in range(int(1.0 / dt_s)):
         q = orifice(p, t, atm, t, cd_area_m2, op.linear_pressure_ratio)
         if implicit:
-            q = implicit_flow(q, p - atm, t, 1.0 / volume_m3, 0.0, dt_s)
+            _, q = exhaust_path(0.0, q, p, p, atm, t, t, 0.0, 1.0 / volume_m3, dt_s)
         p -= dt_s * GAMMA_AIR * R_AIR_J_KGK * t / volume_m3 * q
         out.append(abs(p - atm))
     return out
@@ -47,41 +46,58 @@ def test_an_explicit_step_chatters_beyond_the_limit_as_the_stability_module_says
 
 
 @pytest.mark.parametrize("factor", [1.0, 5.0, 25.0])
-def test_the_kernels_flow_never_overshoots_at_any_step(factor):
+def test_the_kernels_exhaust_never_overshoots_at_any_step(factor):
     volume, cda, limit, op = z3_exhaust()
     dp = blowdown(factor * limit, volume, cda, op, implicit=True)
     assert all(b <= a for a, b in zip([300e3] + dp, dp))        # monotone decay: never past balance
     assert dp[-1] < 0.01 * TOLERANCE_PA                        # and it reaches it
 
 
-def test_the_kernels_flow_is_the_exact_decay_of_a_linear_pair():
-    """Two chambers in the orifice's linear range (dp small): the pressure difference after any step is the
-    exact exponential; the explicit step of the same size is not."""
-    op, t = OrificeParams(), AMBIENT_K
-    va, vb, cda = 2e-3, 5e-3, 1e-6
-    pa0, pb0 = ATMOSPHERE_ABS_PA + 500e3, ATMOSPHERE_ABS_PA + 499.5e3
-    k = orifice(pa0, t, pb0, t, cda, op.linear_pressure_ratio) / (pa0 - pb0)
-    lam = GAMMA_AIR * R_AIR_J_KGK * t * k * (1 / va + 1 / vb)
-    for dt in (0.1 / lam, 1.0 / lam, 10.0 / lam):
-        q = implicit_flow(k * (pa0 - pb0), pa0 - pb0, t, 1 / va, 1 / vb, dt)
-        pa = pa0 - dt * GAMMA_AIR * R_AIR_J_KGK * t / va * q
-        pb = pb0 + dt * GAMMA_AIR * R_AIR_J_KGK * t / vb * q
-        assert (pa - pb) / (pa0 - pb0) == pytest.approx(math.exp(-lam * dt), rel=1e-9, abs=1e-12)
+def cylinder_release(dt_s: float, implicit: bool, duration_s: float = 3.0) -> float:
+    """Cylinder [Pa gauge] after a release of ``duration_s`` from 300 kPa through the release port, the small Z3
+    chamber and the exhaust (the valve's defaults, the cylinder at full stroke), isothermal air."""
+    vp, op, t, atm = ControlValveParams(), OrificeParams(), AMBIENT_K, ATMOSPHERE_ABS_PA
+    v_bc = vp.bc_dead_volume_m3 + vp.bc_branch_volume_m3 + vp.bc_area_m2 * vp.bc_stroke_m
+    v_z3 = vp.z3_chamber_m3
+    a_rel = op.discharge_coefficient * area_of(vp.bc_release_port_d_m)
+    a_exh = op.discharge_coefficient * area_of(vp.bc_exhaust_d_m)
+    p_bc, p_z3 = atm + 300e3, atm
+    k = GAMMA_AIR * R_AIR_J_KGK * t
+    for _ in range(int(round(duration_s / dt_s))):
+        q_rel = orifice(p_bc, t, p_z3, t, a_rel, op.linear_pressure_ratio)
+        q_exh = orifice(p_z3, t, atm, t, a_exh, op.linear_pressure_ratio)
+        if implicit:
+            q_rel, q_exh = exhaust_path(q_rel, q_exh, p_bc, p_z3, atm, t, t, 1 / v_bc, 1 / v_z3, dt_s)
+        p_bc -= dt_s * k / v_bc * q_rel
+        p_z3 += dt_s * k / v_z3 * (q_rel - q_exh)
+    return p_bc - atm
+
+
+def test_the_small_chamber_passes_what_the_cylinder_sends_at_any_step():
+    """The cylinder's release through Z3 at 1-10 ms (beyond both explicit limits) follows the fine explicit step:
+    an implicit step that damped each orifice alone would starve the chain instead."""
+    fine = cylinder_release(1e-5, implicit=False)
+    assert 20e3 < fine < 250e3                                 # partly released after 3 s
+    for dt in (1e-3, 4e-3, 10e-3):
+        assert cylinder_release(dt, implicit=True) == pytest.approx(fine, abs=0.01 * 300e3)
+    assert cylinder_release(1e-5, implicit=True) == pytest.approx(fine, rel=1e-4)   # small steps: explicit
 
 
 def test_the_stiffest_pairs_are_the_exhaust_path():
     limits = explicit_limits(ControlValveParams(), OrificeParams(), ATMOSPHERE_ABS_PA + 600e3)
     assert len(limits) == 11
     assert "bc_release_port_d_m" in limits[0][1] and "bc_exhaust_d_m" in limits[1][1]
-    assert 1e-3 < limits[0][0] < 4e-3                           # below the default 4 ms step: why flows are implicit
+    assert 1e-3 < limits[0][0] < 4e-3                           # below the default 4 ms step: why they are implicit
+    explicit = [dt for dt, what in limits[2:]]                 # the pairs the kernels step explicitly
+    assert min(explicit) > 2 * ControlValveParams().max_brake_step_s
 
 
 def test_load_refuses_a_brake_step_beyond_the_valves_shown_accuracy():
-    sets = ["schedule.brake_substep_ms=10", "brake.cell_m=5"]           # within the pipe's acoustic limit
+    sets = ["schedule.brake_substep_ms=5", "brake.cell_m=5"]            # within the pipe's acoustic limit
     with pytest.raises(ValueError) as err:
         build_model(load_scenario(SCENARIOS / "test_small.yaml", sets))
     msg = str(err.value)
-    assert "schedule.brake_substep_ms = 10 ms" in msg and "valve.max_brake_step_s" in msg
+    assert "schedule.brake_substep_ms = 5 ms" in msg and "valve.max_brake_step_s" in msg
     assert "test_small.yaml" in msg
     build_model(load_scenario(SCENARIOS / "test_small.yaml", sets + ["schedule.check_stability=false"]))
-    build_model(load_scenario(SCENARIOS / "test_small.yaml", ["schedule.brake_substep_ms=5", "brake.cell_m=2"]))
+    build_model(load_scenario(SCENARIOS / "test_small.yaml", ["schedule.brake_substep_ms=4", "brake.cell_m=2"]))

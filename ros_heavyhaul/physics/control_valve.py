@@ -103,6 +103,5 @@ class ControlValves:
         q = np.zeros(self.n)
         h = np.zeros(self.n)
         self.exhausted_kg += kern_valve.step(dt_s, np.ascontiguousarray(bp_abs_pa, dtype=float),
-                                             np.ascontiguousarray(bp_k, dtype=float), np.zeros(self.n), *self.kernel_args(),
-                                             q, h)
+                                             np.ascontiguousarray(bp_k, dtype=float), *self.kernel_args(), q, h)
         return q, h

@@ -42,6 +42,38 @@ def reservoir_step(reservoirs, dt, mr_p, t_amb):
     return delivered
 
 
+@njit(cache=True, inline="always")
+def relay_flows(relays, r, reservoirs, mr_p, p, t, atm, t_amb, lin, rq):
+    """Relay valve r at its cell (pressure-controlled, proportional band above a dead band): fills ``rq[r]`` with
+    its explicit charge and exhaust flows [kg/s] and their conductances g = -d(flow into the cell)/dp [kg/(s Pa)]
+    (the control's band and each orifice's secant). The round then steps each port cell's pressure linearly
+    implicitly against the pipe's own inflow: a control loop as stiff as a relay valve on a 2 m cell (explicit
+    limit about 1 ms) keeps its band and its balance at any step."""
+    c = int(relays[r, R_CELL])
+    err = relays[r, R_TARGET] - (p[c] - atm)
+    span = relays[r, R_SPAN]
+    open_chg = min(max((err - relays[r, R_DEAD]) / span, 0.0), 1.0)
+    open_exh = min(max((-err - relays[r, R_DEAD]) / span, 0.0), 1.0)
+    q_in = 0.0
+    g_in = 0.0
+    s = int(relays[r, R_SUPPLY])
+    if s >= 0 and relays[r, R_A_CHG] > 0.0 and mr_p[s] > p[c]:
+        unit = orifice(mr_p[s], t_amb, p[c], t[c], 1.0, lin)
+        q_in = relays[r, R_A_CHG] * open_chg * unit
+        g_in = q_in / (mr_p[s] - p[c])
+        if 0.0 < open_chg < 1.0:
+            g_in += relays[r, R_A_CHG] * unit / span
+    q_out = 0.0
+    g_out = 0.0
+    if p[c] > atm:
+        unit = orifice(p[c], t[c], atm, t_amb, 1.0, lin)
+        q_out = (relays[r, R_A_EXH] * open_exh + relays[r, R_A_VENT]) * unit
+        g_out = q_out / (p[c] - atm)
+        if 0.0 < open_exh < 1.0:
+            g_out += relays[r, R_A_EXH] * unit / span
+    rq[r, 0], rq[r, 1], rq[r, 2], rq[r, 3] = q_in, q_out, g_in, g_out
+
+
 @njit(cache=True, nogil=True)      # nogil: the in-process run steps its sub-models in parallel threads
 def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
                 m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, order, f_lo, f_hi,
@@ -77,7 +109,10 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
     for r in range(relays.shape[0]):
         cells[nw + r] = int(relays[r, R_CELL])
     mr_p = np.empty(reservoirs.shape[0])
-    bp_iv = np.zeros(nw)                 # the pipe side of the valves' flows stays explicit (the pipe's own step)
+    nr = relays.shape[0]
+    rq = np.empty((nr, 5))
+    cq = np.zeros(n)
+    cg = np.zeros(n)
     for sub in range(n_sub):
         acc[4] += reservoir_step(reservoirs, dt, mr_p, t_amb)
         for c in cells:
@@ -88,32 +123,33 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             bp_p[j] = p[tee[j]]
             bp_t[j] = t[tee[j]]
         if nw:
-            acc[0] += kern_valve.step(dt, bp_p, bp_t, bp_iv, x, slide, em, em_y, stroke, cm, ce, cv, vpar, w_lo, w_hi, qv, hv)
+            acc[0] += kern_valve.step(dt, bp_p, bp_t, x, slide, em, em_y, stroke, cm, ce, cv, vpar, w_lo, w_hi, qv, hv)
             for j in range(nw):
                 src_m[tee[j]] += qv[j]
                 src_e[tee[j]] += hv[j]
-        for r in range(relays.shape[0]):
+        # the port valves, linearly implicit in their cell's pressure (``relay_flows``)
+        for r in range(nr):
+            relay_flows(relays, r, reservoirs, mr_p, p, t, atm, t_amb, lin, rq)
+        for r in range(nr):                   # each port cell's balance: the pipe's inflow and the valves' flows
             c = int(relays[r, R_CELL])
-            err = relays[r, R_TARGET] - (p[c] - atm)
-            span = relays[r, R_SPAN]
-            open_chg = min(max((err - relays[r, R_DEAD]) / span, 0.0), 1.0)
-            open_exh = min(max((-err - relays[r, R_DEAD]) / span, 0.0), 1.0)
-            # each flow as a linearized implicit step (kern_valve.implicit_flow) towards the pressure at which it
-            # stops: the valve's closing point or its supply, whichever is nearer
-            iv_c = 0.0
-            q_in = 0.0
+            cq[c] = 0.0
+            cg[c] = 0.0
+        for r in range(nr):
+            c = int(relays[r, R_CELL])
+            cq[c] += rq[r, 0] - rq[r, 1]
+            cg[c] += rq[r, 2] + rq[r, 3]
+        for r in range(nr):
+            c = int(relays[r, R_CELL])
+            k = G * R * t[c] / vol[c]
+            inflow = src_m[c] + kern_pipe.cell_inflow(m, q, e, vol, pvol, area, order, c)
+            rq[r, 4] = dt * k * (cq[c] + inflow) / (1.0 + dt * k * cg[c])
+        for r in range(nr):
+            c = int(relays[r, R_CELL])
+            q_in = max(rq[r, 0] - rq[r, 2] * rq[r, 4], 0.0)
+            q_out = max(rq[r, 1] + rq[r, 3] * rq[r, 4], 0.0)
             s = int(relays[r, R_SUPPLY])
             if s >= 0:
-                q_in = max(orifice(mr_p[s], t_amb, p[c], t[c], relays[r, R_A_CHG] * open_chg, lin), 0.0)
-                stop = min(mr_p[s], atm + relays[r, R_TARGET] - relays[r, R_DEAD])
-                q_in = kern_valve.implicit_flow(q_in, stop - p[c], t_amb, iv_c, 1.0 / reservoirs[s, MR_VOLUME], dt)
                 reservoirs[s, MR_MASS] -= dt * q_in
-            q_unit = max(orifice(p[c], t[c], atm, t_amb, 1.0, lin), 0.0)
-            q_out = kern_valve.implicit_flow(q_unit * relays[r, R_A_VENT], p[c] - atm, t[c], iv_c, 0.0, dt)
-            if open_exh > 0.0:
-                stop = atm + relays[r, R_TARGET] + relays[r, R_DEAD]
-                q_out += kern_valve.implicit_flow(q_unit * relays[r, R_A_EXH] * open_exh, p[c] - stop, t[c], iv_c,
-                                                  0.0, dt)
             src_m[c] += q_in - q_out
             src_e[c] += CP * (q_in * t_amb - q_out * t[c])
             if relays[r, R_OWNED] > 0.5:

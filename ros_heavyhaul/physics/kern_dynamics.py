@@ -155,6 +155,8 @@ def dynamics_round(n_sub, dt, t0_ns, dt_sub_ns, x, v, m, length, weight, ra, rb,
             i = wagon_idx[j]
             b = bl[j]                                   # this wagon's brake law (its rigging and shoes)
             shoe = max(bc[row, j] * b[BL_AREA] - b[BL_RESIST], 0.0) * b[BL_RATIO] * b[BL_EFF]
+            if shoe == 0.0:                             # released: no shoe force, nothing to slide
+                continue
             vk = abs(v[i]) * 3.6
             k_kn = shoe / b[BL_SHOES] * 1e-3
             mu = b[BL_MUK] * (k_kn + b[BL_KA]) / (b[BL_KC] * k_kn + b[BL_KA]) \

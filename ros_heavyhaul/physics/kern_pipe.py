@@ -171,3 +171,42 @@ def step(m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, orde
         q[i] = (q[i] + 0.5 * dt * (dq1[i] + dq2[i])) / (1.0 + 0.5 * dt * (fr1[i] + fr2[i]))
         e[i] += 0.5 * dt * (de1[i] + de2[i])
     return 0.5 * dt * (ff1 + ff2), 0.5 * dt * (fb1 + fb2)
+
+
+@njit(cache=True, inline="always")
+def _extended(m, q, e, vol, pvol, j):
+    """(rho, u, p, c) of extended cell j (0 and n+1: the closed ends' mirror ghosts; j: real cell j-1), as
+    ``rates`` has them."""
+    n = m.size
+    i = 0 if j == 0 else (n - 1 if j == n + 1 else j - 1)
+    rho, u, p, _, c = cell_state(m[i], q[i], e[i], 1.0 / vol[i], pvol[i])
+    return rho, (-u if j == 0 or j == n + 1 else u), p, c
+
+
+@njit(cache=True)
+def _face_mass_flux(m, q, e, vol, pvol, order, f):
+    """Mass flux density [kg/(m^2 s)] through face f (between real cells f-1 and f; 0 at the closed ends), as
+    ``rates`` computes it from the present state: extended cells f-1 .. f+2 (w, a, b, z), the slopes of a and b."""
+    n = m.size
+    if f <= 0 or f >= n:
+        return 0.0
+    rw, uw, pw, _ = _extended(m, q, e, vol, pvol, f - 1)
+    ra, ua, pa, ca = _extended(m, q, e, vol, pvol, f)
+    rb, ub, pb, cb = _extended(m, q, e, vol, pvol, f + 1)
+    rz, uz, pz, _ = _extended(m, q, e, vol, pvol, f + 2)
+    sra = sua = spa = srb = sub = spb = 0.0
+    if order >= 2:
+        if 1 <= f <= n:
+            sra, sua, spa = _minmod(ra - rw, rb - ra), _minmod(ua - uw, ub - ua), _minmod(pa - pw, pb - pa)
+        if 1 <= f + 1 <= n:
+            srb, sub, spb = _minmod(rb - ra, rz - rb), _minmod(ub - ua, uz - ub), _minmod(pb - pa, pz - pb)
+    fm, _, _ = _rusanov(ra + 0.5 * sra, ua + 0.5 * sua, pa + 0.5 * spa, rb - 0.5 * srb, ub - 0.5 * sub, pb - 0.5 * spb,
+                        max(abs(ua) + ca, abs(ub) + cb))
+    return fm
+
+
+@njit(cache=True)
+def cell_inflow(m, q, e, vol, pvol, area, order, c):
+    """Net mass flow [kg/s] the pipe carries into cell c at the present state (through its two faces), the
+    scheme's own fluxes: what a port valve's implicit step holds its cell against."""
+    return area * (_face_mass_flux(m, q, e, vol, pvol, order, c) - _face_mass_flux(m, q, e, vol, pvol, order, c + 1))

@@ -145,30 +145,32 @@ def _velocity(net, friction, v):
 
 
 @njit(cache=True, inline="always")
-def implicit_flow(q, dp, t_up, inv_va, inv_vb, dt):
-    """The flow q [kg/s] between two volumes (1/V_a, 1/V_b [1/m^3]; 0 for the atmosphere or the pipe) at a
-    pressure difference dp = p_a - p_b, as it transfers over a step of dt: the pair's pressure difference decays at
-    lam = gamma R T_up (q / dp) (1/V_a + 1/V_b) (the orifice's secant conductance), and over the step by the
-    exact factor exp(-lam dt) of a linear pair, so a step never carries it past balance however stiff the pair
-    (the explicit step's lam dt < 2 limit is gone; ``physics/stability.py``). The flow is q (1 - exp(-z)) / z,
-    z = lam dt; for z << 1 the explicit flow."""
-    if q == 0.0 or dp == 0.0:
-        return q
-    z = dt * G * R * t_up * (inv_va + inv_vb) * (q / dp)
-    if z < 1e-3:
-        return q * (1.0 - z * (0.5 - z * (1.0 / 6.0)))
-    return q * (-math.expm1(-z)) / z
+def exhaust_path(q_rel, q_exh, p_bc, p_z3, atm, t_rel, t_exh, inv_v_bc, inv_v_z3, dt):
+    """The flows [kg/s] of the cylinder's exhaust path over a step of dt, taken implicitly: brake cylinder -> Z3
+    chamber (release port, ``q_rel`` explicit) and Z3 -> atmosphere (``q_exh``), the two stiffest pairs of the
+    valve (``physics/stability.py``: explicit limits 2.1 and 4.0 ms). Each orifice is frozen at its secant
+    conductance g = q / dp and the two pressures are stepped by backward Euler (a 2 x 2 solve), so the small Z3
+    chamber passes what the cylinder sends at any step, never overshooting balance; for steps well below the
+    limits the explicit flows. ``t_rel``, ``t_exh``: the upstream temperatures of the two flows [K]."""
+    d0 = p_bc - p_z3
+    e0 = p_z3 - atm
+    g1 = q_rel / d0 if d0 != 0.0 else 0.0
+    g2 = q_exh / e0 if e0 != 0.0 else 0.0
+    a = dt * G * R * t_rel * inv_v_bc * g1
+    b = dt * G * R * t_rel * inv_v_z3 * g1
+    c = dt * G * R * t_exh * inv_v_z3 * g2
+    e = (e0 * (1.0 + a + b) + b * d0) / ((1.0 + c) * (1.0 + a + b) - b * c)
+    d = (d0 + c * e) / (1.0 + a + b)
+    return g1 * d, g2 * e
 
 
 @njit(cache=True)
-def step(dt, bp_p, bp_t, bp_iv, x, slide, em, em_y, stroke, cm, ce, cv, vtab, w_lo, w_hi, q_pipe, h_pipe):
-    """Advance every valve by dt with the pipe at the tees (bp_p absolute, bp_t; ``bp_iv`` the inverse volume of
-    the tee's pipe cell [1/m^3], 0 for an ideal source); fills the mass and enthalpy flows into the pipe; returns
-    the air valves w_lo..w_hi-1 vented to atmosphere [kg]. ``vtab[i]``: valve i's packed parameters (``pack``; a
-    train may mix brake equipment). Every orifice flow is taken as a linearized implicit step of its pair of
-    volumes (``implicit_flow``)."""
+def step(dt, bp_p, bp_t, x, slide, em, em_y, stroke, cm, ce, cv, vtab, w_lo, w_hi, q_pipe, h_pipe):
+    """Advance every valve by dt with the pipe at the tees (bp_p absolute, bp_t); fills the mass and
+    enthalpy flows into the pipe; returns the air valves w_lo..w_hi-1 vented to atmosphere [kg]. ``vtab[i]``:
+    valve i's packed parameters (``pack``; a train may mix brake equipment). Every flow is explicit but the
+    cylinder's exhaust path (``exhaust_path``)."""
     bc_ratio = BC_VOLUME_PER_MS ** (dt / 1e-3)
-    iv = np.empty(N_CHAMBERS)
     vented = 0.0
     dmc = np.zeros(N_CHAMBERS)
     dec_ = np.zeros(N_CHAMBERS)
@@ -180,10 +182,9 @@ def step(dt, bp_p, bp_t, bp_iv, x, slide, em, em_y, stroke, cm, ce, cv, vtab, w_
         for c in range(N_CHAMBERS):
             pc[c] = (G - 1.0) * ce[c, i] / cv[c, i]
             tc[c] = ce[c, i] / (cm[c, i] * CV)
-            iv[c] = 1.0 / cv[c, i]
             dmc[c] = 0.0
             dec_[c] = 0.0
-        pb, tb, ivb = bp_p[i], bp_t[i], bp_iv[i]
+        pb, tb = bp_p[i], bp_t[i]
         bc_g = pc[BC] - atm
         # piston with lost motion on the slide valve
         push = (pc[AR] - pb) * v[I_PISTON_AREA]
@@ -233,28 +234,19 @@ def step(dt, bp_p, bp_t, bp_iv, x, slide, em, em_y, stroke, cm, ce, cv, vtab, w_
             em_y[i] = 0.0
         emf = float(em[i])
         q_chg = orifice(pb, tb, pc[AR], tc[AR], v[I_A_CHG] * release, lin)
-        q_chg = implicit_flow(q_chg, pb - pc[AR], tb if q_chg >= 0.0 else tc[AR], ivb, iv[AR], dt)
         q_arr = max(orifice(pb, tb, pc[ARR], tc[ARR], v[I_A_ARRC] * release, lin), 0.0)
-        q_arr = implicit_flow(q_arr, pb - pc[ARR], tb, ivb, iv[ARR], dt)
         q_acc = max(orifice(pc[ARR], tc[ARR], pb, tb, v[I_A_ACC] * accel, lin), 0.0)
-        q_acc = implicit_flow(q_acc, pc[ARR] - pb, tc[ARR], iv[ARR], ivb, dt)
         q_q1 = orifice(pb, tb, pc[QS], tc[QS], v[I_A_Q1] * quick1, lin)
-        q_q1 = implicit_flow(q_q1, pb - pc[QS], tb if q_q1 >= 0.0 else tc[QS], ivb, iv[QS], dt)
         q_qv = orifice(pc[QS], tc[QS], atm, t_atm, v[I_A_Q1V], lin)
-        q_qv = implicit_flow(q_qv, pc[QS] - atm, tc[QS] if q_qv >= 0.0 else t_atm, iv[QS], 0.0, dt)
         q_q2 = max(orifice(pb, tb, pc[BC], tc[BC], v[I_A_Q2] * quick2, lin), 0.0)
-        q_q2 = implicit_flow(q_q2, pb - pc[BC], tb, ivb, iv[BC], dt)
         feed = v[I_A_SRV] * service + emf * (v[I_A_EF] if bc_g < v[I_EM_STAGE] else v[I_A_ES])
         q_srv = max(orifice(pc[AR], tc[AR], pc[BC], tc[BC], feed, lin), 0.0)
-        q_srv = implicit_flow(q_srv, pc[AR] - pc[BC], tc[AR], iv[AR], iv[BC], dt)
         q_rel = orifice(pc[BC], tc[BC], pc[Z3], tc[Z3], v[I_A_REL] * release * (1.0 - emf), lin)   # BC -> Z3
-        q_rel = implicit_flow(q_rel, pc[BC] - pc[Z3], tc[BC] if q_rel >= 0.0 else tc[Z3], iv[BC], iv[Z3], dt)
         q_exh = orifice(pc[Z3], tc[Z3], atm, t_atm, v[I_A_EXH], lin)                              # Z3 -> air
-        q_exh = implicit_flow(q_exh, pc[Z3] - atm, tc[Z3] if q_exh >= 0.0 else t_atm, iv[Z3], 0.0, dt)
+        q_rel, q_exh = exhaust_path(q_rel, q_exh, pc[BC], pc[Z3], atm, tc[BC] if q_rel >= 0.0 else tc[Z3],
+                                    tc[Z3] if q_exh >= 0.0 else t_atm, 1.0 / cv[BC, i], 1.0 / cv[Z3, i], dt)
         q_ec = orifice(pb, tb, pc[EC], tc[EC], v[I_A_ECC], lin)
-        q_ec = implicit_flow(q_ec, pb - pc[EC], tb if q_ec >= 0.0 else tc[EC], ivb, iv[EC], dt)
         q_ev = max(orifice(pb, tb, atm, t_atm, v[I_A_EV] * emf, lin), 0.0)
-        q_ev = implicit_flow(q_ev, pb - atm, tb, ivb, 0.0, dt)
         # enthalpy of each flow from its upstream side: (from, to, flow a->b, T_a, T_b)
         qp = 0.0
         hp = 0.0

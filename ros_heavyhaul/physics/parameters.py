@@ -202,12 +202,13 @@ class ControlValveParams:
     emergency_stage_gauge_pa: float = 135e3  # [S] fast stage to about 120-150 kPa
     # thermal: reservoir air relaxes to the wall temperature with this time constant [A]
     chamber_thermal_tau_s: float = 20.0
-    # numerical [A]: every orifice flow of the valve is stepped as the exact decay of its linear pair
-    # (kern_valve.implicit_flow), stable at any step; the explicit step's limits it removes (physics/stability.py)
-    # were BC-Z3 via the release port 2.1 ms, Z3 via the exhaust 4.0 ms, the rest above 10 ms. A brake step is
-    # accepted at load up to the largest whose accuracy benchmarks/step_accuracy.py shows against a fine
-    # reference (docs/results.md, asserted by tests/test_step_accuracy.py)
-    max_brake_step_s: float = 5e-3
+    # numerical [A]: the cylinder's exhaust path (BC -> Z3 -> atmosphere) is stepped implicitly
+    # (kern_valve.exhaust_path), which removes its explicit limits (physics/stability.py: the release port 2.1 ms,
+    # Z3's exhaust 4.0 ms); every other pair is explicit and its limit is above 10 ms. A brake step is accepted at
+    # load up to the longest whose accuracy benchmarks/step_accuracy.py shows against a fine reference
+    # (docs/results.md; asserted by tests/test_step_accuracy.py). 4 ms: the rig's emergency reaches a Courant
+    # number (|u| + c) dt / dx of 0.84 at the venting head (|u| 70 m/s); at 5 ms it blows up there.
+    max_brake_step_s: float = 4e-3
 
     @property
     def piston_area_m2(self) -> float:
@@ -308,6 +309,12 @@ class DraftGearParams:
                                            #     transition 10 % of the travel and cost the loop a fifth of its area
     damping_n_s_m: float = 2e5            # [A] small viscous term for numerical damping of the lock
     gears_per_connection: int = 2         # [B]-style: one gear per vehicle end, in series
+    # numerical [A]: the dynamics' semi-implicit Euler step is stable for omega dt < 2 on the stiffest mode of the
+    # chain (omega bounded from the connections' stiffest slope, the transition or the lock, and the lightest
+    # vehicle); a step is accepted at load up to omega dt = 1 (six steps per period of that mode; the step's
+    # accuracy: benchmarks/step_accuracy.py). Loaded C80s (100 t, 1e9 N/m over two gears) allow 7 ms, empty ones
+    # (20 t) 3.2 ms, the benchmark's wagons (128 t) 8 ms.
+    max_omega_dt: float = 1.0
 
 
 @dataclass(frozen=True)

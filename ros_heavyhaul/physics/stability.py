@@ -1,5 +1,4 @@
-"""Stiffness of the control valve's lumped chambers: the explicit-step limit each chamber-orifice pair would set,
-which the kernels' flow update removes (``kern_valve.implicit_flow``).
+"""Stiffness of the control valve's lumped chambers: the explicit-step limit each chamber-orifice pair sets.
 
 A chamber of volume V exchanging air through an orifice (mass flow q(dp)) changes its pressure at
 dp/dt = -gamma R T / V q (adiabatic; two chambers: 1/V1 + 1/V2), so the pair's difference decays at
@@ -7,10 +6,10 @@ lam = gamma R T (q(dp) / dp) (1/V1 + 1/V2). An explicit (Euler) step of dt rever
 oscillation, when lam dt >= 2; the orifice law's secant slope q(dp)/dp grows without bound as dp falls (subsonic
 flow goes as sqrt(dp), down to the linear range at ``linear_pressure_ratio``), so every explicit step chatters
 close enough to balance, with an amplitude that grows as dt^2. ``explicit_limits`` gives, for every pair, the
-step at which that amplitude would reach ``tolerance_pa``: the numbers that set the step when the flows were
-explicit, kept as the measure of how stiff the valve is. The kernels step each flow as the exact decay of its
-linear pair, q (1 - exp(-lam dt)) / (lam dt), which never carries a pair past balance at any step
-(``tests/test_stability.py`` runs a chamber through both).
+step at which that amplitude would reach ``tolerance_pa``. The two stiffest pairs, the cylinder's exhaust path
+(release port into the small Z3 chamber, Z3 to the atmosphere), are stepped implicitly by the kernels
+(``kern_valve.exhaust_path``: secant conductances, backward Euler), which removes their limits; every other pair is
+explicit and its limit must exceed the brake step (``tests/test_stability.py``).
 """
 
 from __future__ import annotations

@@ -363,8 +363,9 @@ def _check_acoustic_limit(sc: Scenario, layout: PipeLayout, timing: Timing, bp: 
 
 
 def _check_valve_step(sc: Scenario, timing: Timing, bp: BrakeSystemParams) -> None:
-    """The control valves' flows are stable at any step (``kern_valve.implicit_flow``); their accuracy is shown up
-    to ``ControlValveParams.max_brake_step_s``, and a longer step is refused."""
+    """The control valves' stiffest pairs are implicit (``kern_valve.exhaust_path``), the others stable up to above
+    10 ms (``physics/stability.py``); the accuracy is shown up to ``ControlValveParams.max_brake_step_s``, and a
+    longer step is refused."""
     dt_s = timing.dt_ns / timing.brake_substeps * 1e-9
     limit_s = bp.valve.max_brake_step_s
     if dt_s > limit_s * (1.0 + 1e-9):
@@ -372,6 +373,34 @@ def _check_valve_step(sc: Scenario, timing: Timing, bp: BrakeSystemParams) -> No
             f"{sc.file}: schedule.brake_substep_ms = {sc.schedule.brake_substep_ms:g} ms is above the longest brake "
             f"step whose accuracy is shown ({limit_s * 1e3:g} ms, valve.max_brake_step_s; benchmarks/"
             "step_accuracy.py): use a brake step of at most that (schedule.check_stability: false skips this check)")
+
+
+def dynamics_omega_max(model: Model) -> float:
+    """Bound on the highest natural frequency [rad/s] of the train's longitudinal chain (Gershgorin on M^-1 K):
+    omega^2 <= 2 (k_front + k_rear) / m of each vehicle, each connection's stiffness its gears' stiffest slope
+    (the transition, the lock, the loading curve) over the gears in series."""
+    conn = model.make_dynamics().conn
+    k_curve = []
+    for c in conn.curves:
+        slope = np.diff(c.loading_n) / np.maximum(np.diff(c.deflection_m), 1e-12)
+        k_curve.append(max(conn.k_t, c.lock_stiffness_n_m, float(slope.max(initial=0.0))) / conn.gears)
+    k = np.array([k_curve[i] for i in conn.curve_index])
+    mass = np.asarray(model.consist.mass_kg, dtype=float)
+    ends = np.concatenate([[0.0], k]) + np.concatenate([k, [0.0]])
+    return float(np.sqrt((2.0 * ends / mass).max())) if k.size else 0.0
+
+
+def _check_dynamics_step(model: Model) -> None:
+    sc, timing = model.scenario, model.timing
+    dt_s = timing.dt_ns / timing.dynamics_substeps * 1e-9
+    omega = dynamics_omega_max(model)
+    limit = model.params["draft_gear"].max_omega_dt
+    if omega * dt_s > limit:
+        raise ModelError(
+            f"{sc.file}: schedule.dynamics_substep_ms = {sc.schedule.dynamics_substep_ms:g} ms gives omega dt = "
+            f"{omega * dt_s:.2f} on the train's stiffest longitudinal mode ({omega:.0f} rad/s: the lightest vehicle "
+            f"on the stiffest connection), above {limit:g} (draft_gear.max_omega_dt): use a dynamics step of at "
+            f"most {limit / omega * 1e3:.2f} ms (schedule.check_stability: false skips this check)")
 
 
 def load_policy(spec: str, settings: dict, where: str):
@@ -485,6 +514,8 @@ def build_model(sc: Scenario) -> Model:
     if sc.brake.enabled and n_wagons and sc.schedule.check_stability:
         _check_acoustic_limit(sc, layout, timing, bp)
         _check_valve_step(sc, timing, bp)
+    if sc.schedule.check_stability:
+        _check_dynamics_step(model)
     if sc.driver.policy:
         model.make_driver()              # refuse a policy that does not load or build, before anything runs
     if model.brake_enabled and not all(consist.types[v].has_control_valve for v in consist.wagon_vehicles):

@@ -122,9 +122,11 @@ class ScheduleSection:
     window_rounds: int = spec(10, 1, 100000, doc="graph: rounds the coordinator grants at a time (a user's "
                                                  "driver command takes effect at the next window)")
     brake_substep_ms: float = spec(4.0, 0.01, 100.0, doc="brake integration step (pipe, valves, ports)")
-    dynamics_substep_ms: float = spec(1.0, 0.01, 100.0, doc="dynamics integration step")
-    check_stability: bool = spec(True, doc="refuse a brake step above the pipe's acoustic limit or the valves' "
-                                           "shown accuracy (valve.max_brake_step_s) at load "
+    dynamics_substep_ms: float = spec(2.0, 0.01, 100.0, doc="dynamics integration step (the longest accepted: "
+                                                             "params draft_gear.max_omega_dt)")
+    check_stability: bool = spec(True, doc="refuse at load a brake step above the pipe's acoustic limit or the "
+                                           "valves' shown accuracy (valve.max_brake_step_s), a dynamics step above "
+                                           "the chain's stability bound (draft_gear.max_omega_dt) "
                                            "(false for experiments: the in-run state check still stops a "
                                            "blow-up)")
 

@@ -37,7 +37,7 @@ brake:
   remote_lag_s: 3.0
 schedule:
   exchange_step_ms: 100.0
-  dynamics_substep_ms: 1.0
+  dynamics_substep_ms: 5.0
 commands:
   controls_csv: data/ltd_benchmark/controls_train2.csv
   repeat_from_s: 2276.0

@@ -29,7 +29,7 @@ schedule:
   exchange_step_ms: 40.0
   window_rounds: 5
   brake_substep_ms: 4.0
-  dynamics_substep_ms: 1.0
+  dynamics_substep_ms: 4.0
 commands:
   script:
     - {t_s: 1.0, handle: service, reduction_kpa: 50.0, electric_brake: 1.0}
