@@ -1,6 +1,6 @@
 """The partitioned brake model against the unsplit one, over the communication step.
 
-    python benchmarks/equivalence.py                       # validation_50kpa and reduction_100kpa, 1-40 ms
+    python benchmarks/equivalence.py                       # validation_50kpa and reduction_100kpa, 4-100 ms
     python benchmarks/equivalence.py --steps 10 --cases validation_50kpa
 
 For every case and exchange step it runs the scenario twice in one process (the schedule is the graph's,
@@ -11,7 +11,8 @@ the largest difference in brake start time, and the relative difference of the l
 compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %). A second table compares the
 unsplit model at each exchange step with the unsplit model at the smallest one: what the exchange step
 itself changes (the locomotive and EOT valve settings, the traction and electric-brake demands and the
-command times move in exchange steps; the brake pipe and valves and the dynamics integrate at 1 ms).
+command times move in exchange steps; the brake pipe and valves and the dynamics integrate at the scenario's
+steps, 4 ms).
 Runs are cached in --out (delete it after changing the code).
 """
 
@@ -66,7 +67,7 @@ def compare(split: Path, whole: Path) -> dict:
 def main() -> int:
     p = argparse.ArgumentParser()
     p.add_argument("--cases", default="validation_50kpa,reduction_100kpa")
-    p.add_argument("--steps", default="1,2,5,10,20,40", help="exchange steps [ms]")
+    p.add_argument("--steps", default="4,8,20,40,80,100", help="exchange steps [ms], multiples of 4")
     p.add_argument("--out", default=str(ROOT / "bags" / "equivalence"))
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--readme", action="store_true", help="write both tables into README.md between their markers")
@@ -81,9 +82,7 @@ def main() -> int:
     jobs = []
     for case in a.cases.split(","):
         for ms in steps:
-            sub = min(ms, 1.0)                # the integration steps must divide the exchange step
-            common = [f"schedule.exchange_step_ms={ms:g}", f"schedule.brake_substep_ms={sub:g}",
-                      f"schedule.dynamics_substep_ms={sub:g}"]
+            common = [f"schedule.exchange_step_ms={ms:g}"]      # the scenario's integration steps (4 ms)
             jobs.append((case, ms, out / f"{case}_{ms:g}ms_split", common))
             jobs.append((case, ms, out / f"{case}_{ms:g}ms_whole", common + ["brake.submodels=1"]))
     with ThreadPoolExecutor(a.jobs) as pool:
