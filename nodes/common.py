@@ -27,6 +27,7 @@ from heavyhaul_msgs import msg as hmsg
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.duration import Duration
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
@@ -83,7 +84,21 @@ def node_args(argv=None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-class LockstepNode(Node):
+class LeanNode(Node):
+    """A node whose publishers and subscriptions carry no QoS event handlers. rclpy gives each two by default
+    (incompatible QoS and type warnings), and its executor adds every one to the wait set and polls it at every
+    wait; the graph's topics, types and QoS all come from one plan, so they match by construction."""
+
+    def create_publisher(self, *args, **kwargs):
+        kwargs.setdefault("event_callbacks", PublisherEventCallbacks(use_default_callbacks=False))
+        return super().create_publisher(*args, **kwargs)
+
+    def create_subscription(self, *args, **kwargs):
+        kwargs.setdefault("event_callbacks", SubscriptionEventCallbacks(use_default_callbacks=False))
+        return super().create_subscription(*args, **kwargs)
+
+
+class LockstepNode(LeanNode):
     """Base of the physics nodes. Subclasses implement ``initial`` and ``compute``."""
 
     def __init__(self, name: str, model: Model):

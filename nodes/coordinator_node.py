@@ -15,11 +15,10 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 from heavyhaul_msgs.msg import DriverCommand, Step, StepDone
 from rclpy.duration import Duration
-from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 
-from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, load_model, msg_class, node_args, spin_until_finished
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, READY, TYPES, LeanNode, load_model, msg_class, node_args, spin_until_finished
 from ros_heavyhaul.bag import codec
 from ros_heavyhaul.physics.commands import Command
 from ros_heavyhaul.bag.recording import run_decimator
@@ -29,7 +28,7 @@ from ros_heavyhaul.sim.progress import Progress
 from ros_heavyhaul.sim.schedule import CommandState
 
 
-class CoordinatorNode(Node):
+class CoordinatorNode(LeanNode):
     def __init__(self, model, run_dir: Path):
         super().__init__(COORDINATOR, start_parameter_services=False)
         self.model = model

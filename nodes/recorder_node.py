@@ -14,12 +14,11 @@ from pathlib import Path
 import rclpy
 from heavyhaul_msgs.msg import Step
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
-from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, _terminate, load_model, msg_class, node_args, spin_until_finished
+from nodes.common import COMMAND_QOS, LOCKSTEP_QOS, LeanNode, _terminate, load_model, msg_class, node_args, spin_until_finished
 from ros_heavyhaul.graph.plan import RECORDER, plan
 from ros_heavyhaul.scenario.topics import decimated_publications, recorded_topics
 from ros_heavyhaul.bag.recording import BagWriter, run_decimator
@@ -34,7 +33,7 @@ def stamp_of(raw: bytes) -> int:
     return sec * 1_000_000_000 + nsec
 
 
-class RecorderNode(Node):
+class RecorderNode(LeanNode):
     def __init__(self, model, bag_path: Path, run_dir: Path | None = None):
         super().__init__(RECORDER, start_parameter_services=False)
         self.model = model

@@ -24,7 +24,7 @@ brake:
   remote_lag_s: 2.0
   eot_delay_s: 4.0
 schedule:
-  exchange_step_ms: 40.0
+  exchange_step_ms: 100.0
   window_rounds: 5
 driver:
   policy: ros_heavyhaul.physics.driver:SpeedBand

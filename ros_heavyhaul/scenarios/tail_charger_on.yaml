@@ -26,7 +26,7 @@ brake:
   tail_charger: true
   threshold_kpa: 10.0
 schedule:
-  exchange_step_ms: 40.0
+  exchange_step_ms: 100.0
   window_rounds: 5
   brake_substep_ms: 4.0
   dynamics_substep_ms: 4.0

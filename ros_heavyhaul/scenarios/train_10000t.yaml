@@ -14,7 +14,7 @@ brake:
   submodels: 4
   eot_delay_s: 4.0
 schedule:
-  exchange_step_ms: 40.0
+  exchange_step_ms: 100.0
   window_rounds: 5
 commands:
   script:
