@@ -75,6 +75,9 @@ def cmd_run(args) -> int:
     if bag.exists():
         print(f"heavyhaul run: {bag} exists already; not overwriting", file=sys.stderr)
         return EXIT_USAGE
+    if args.inproc:                        # one brake sub-model per thread: the fastest exact split here
+        from ros_heavyhaul.sim.inproc import fastest_split
+        model = fastest_split(model, args.threads)
     mode = "in one process" if args.inproc else "through the node graph"
     print(f"running {sc.name} ({model.consist.n_vehicles} vehicles, {model.n_submodels} brake sub-models, "
           f"{sc.duration_s:g} s, exchange {model.timing.dt_ns / 1e6:g} ms) {mode}", file=sys.stderr)

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+import struct
 from collections.abc import Iterator
+from pathlib import Path
 
 from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Schema
@@ -28,8 +29,9 @@ def whole_messages(path: Path, where: dict | None = None) -> Iterator[tuple[str,
                 elif isinstance(rec, Message) and rec.channel_id in channels:
                     topic, msgtype = channels[rec.channel_id]
                     yield topic, msgtype, int(rec.log_time), bytes(rec.data)
-        except (McapError, EOFError, ValueError, AssertionError):
-            pass                    # the file ends mid-record: stop at the last whole one (the caller says so)
+        except (McapError, EOFError, ValueError, AssertionError, struct.error):
+            pass                    # the file ends mid-record (a header cut short: struct.error): stop at the last
+            #                         whole one (the caller says so)
         finally:
             if where is not None:
                 where["read_to"] = f.tell()

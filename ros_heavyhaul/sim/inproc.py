@@ -2,17 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from pathlib import Path
 
 from ros_heavyhaul.bag import codec
 from ros_heavyhaul.scenario.topics import DRIVER_DECISION, brake_topic, recorded_topics
-from ros_heavyhaul.scenario.model import Model
+from ros_heavyhaul.scenario.model import Model, build_model
 from ros_heavyhaul.sim.progress import Progress
 from ros_heavyhaul.bag.recording import BagWriter, Decimator, rosbags_types, run_decimator
 from ros_heavyhaul.bag.runmeta import run_metadata
-from ros_heavyhaul.sim.schedule import CommandState, InprocGraph, RoundStates, observation
+from ros_heavyhaul.sim.schedule import CommandState, InprocGraph, RoundStates, default_threads, observation
 
 
 def record_states(bag: BagWriter, types, dec: Decimator, states: RoundStates, t_ns: int, *,
@@ -32,11 +33,29 @@ def record_states(bag: BagWriter, types, dec: Decimator, states: RoundStates, t_
         bag.write("/train/state", t_ns, codec.train_msg(types, states.train, t_ns))
 
 
+def fastest_split(model: Model, threads: int | None = None) -> Model:
+    """The model split as fast as this process runs it: one brake sub-model per thread (``threads``: default one
+    per core), never more than the scenario's own split. Every split gives the unsplit model's numbers exactly
+    (the halo); in one process a sub-model beyond the threads only adds its halo's work and its round's Python
+    (docs/results.md, the scaling table)."""
+    n = min(model.n_submodels, default_threads(model) if threads is None else max(1, int(threads)))
+    if n == model.n_submodels:
+        return model
+    sc = model.scenario
+    return build_model(dataclasses.replace(sc, brake=dataclasses.replace(sc.brake, submodels=n)))
+
+
 def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False, live: tuple[str, int] | None = None,
-               threads: int | None = None) -> dict:
+               threads: int | None = None, split: str = "fastest") -> dict:
     """Run the scenario in this process, recording to ``bag_path``; ``live`` = (host, port) also serves what
     the bag keeps to Foxglove clients (live.LiveServer); ``threads``: for the brake sub-models (default one per
-    core, at most one per sub-model; the numbers do not depend on it). Returns the run summary."""
+    core; the numbers do not depend on it). ``split``: "fastest" runs the brake as one sub-model per thread (at
+    most the scenario's, ``fastest_split``), "scenario" as the scenario splits it (as the node graph does).
+    Returns the run summary."""
+    if split not in ("fastest", "scenario"):
+        raise ValueError(f"split {split!r}: 'fastest' or 'scenario'")
+    if split == "fastest":
+        model = fastest_split(model, threads)
     tm = model.timing
     types = rosbags_types()
     t_end = tm.n_rounds * tm.dt_ns
