@@ -7,9 +7,12 @@ tree (a git worktree) and the three cases run alternately on the two codes, ``--
 - LTD benchmark train 3 in one process (5000 s).
 
 Times are the runs' own wall times (the run metadata: from the model built to the bag closed), the best of the
-repeats. ``--readme`` writes the block ``speed`` (with the machine's core count).
+repeats. ``--readme`` writes the block ``speed`` (with the machine's core count). ``--scaling`` instead runs this
+tree's validation case in one process at 1 .. cores threads, the brake split one sub-model per thread (what
+``--inproc`` does by default) and as the scenario splits it (8), and writes the block ``scaling``.
 
     python benchmarks/bench_speed.py --against b791f32 [--repeats 2] [--readme]
+    python benchmarks/bench_speed.py --scaling [--repeats 2] [--readme]
 """
 
 from __future__ import annotations
@@ -79,11 +82,16 @@ def wall(tree: Path, scenario: str, args: list[str], tmp: Path, env: dict | None
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--against", required=True, help="the baseline commit")
+    p.add_argument("--against", help="the baseline commit")
+    p.add_argument("--scaling", action="store_true", help="this tree's one-process run over the thread count")
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
     p.add_argument("--readme", action="store_true")
     a = p.parse_args()
+    if a.scaling:
+        return scaling(a.repeats, a.readme)
+    if not a.against:
+        p.error("--against COMMIT (or --scaling)")
     base = worktree(a.against)
     envs = {"baseline": baseline_env(base), "this": None}
     for tree in (base, ROOT):          # compile (or load) each tree's kernels before anything is timed
@@ -113,6 +121,29 @@ def main() -> int:
             met = "" if factor is None else (" met" if ref / t >= factor else " not met")
             print(f"| {name} | {b:.2f} | {t:.2f} | {ref / t:.2f} x{' (against ' + f'{ref:.2f} s)' if ref != b else ''}"
                   f" | {goal}{met} |")
+    shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+def scaling(repeats: int, readme: bool) -> int:
+    cores = os.cpu_count() or 1
+    tmp = Path(tempfile.mkdtemp(prefix="bench_scaling_"))
+    rows = []
+    for n in range(1, cores + 1):
+        for label, sets in ((f"{n} (one per thread)", ["--set", f"brake.submodels={n}"]),
+                            ("8 (the scenario's)", ["--keep-split"])):
+            best = min(wall(ROOT, "validation_50kpa", ["--inproc", "--threads", str(n), *sets], tmp)
+                       for _ in range(repeats))
+            rows.append((n, label, best))
+            print(f"  threads {n}, sub-models {label}: {best:.2f} s", file=sys.stderr, flush=True)
+    with block_output("scaling", "benchmarks/bench_speed.py --scaling --readme", readme):
+        print(f"The validation case (218 vehicles, 100 s) in one process on this machine ({cores} cores), best of "
+              f"{repeats}; `heavyhaul run --inproc` takes one sub-model per thread, threads one per core:")
+        print()
+        print("| threads | brake sub-models | wall s |")
+        print("|---:|---|---:|")
+        for n, label, w in rows:
+            print(f"| {n} | {label} | {w:.2f} |")
     shutil.rmtree(tmp, ignore_errors=True)
     return 0
 

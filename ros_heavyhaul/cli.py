@@ -67,6 +67,10 @@ def cmd_run(args) -> int:
     if args.threads is not None and (not args.inproc or args.threads < 1):
         print("heavyhaul run: --threads N (N >= 1) goes with --inproc", file=sys.stderr)
         return EXIT_USAGE
+    if args.keep_split and not args.inproc:
+        print("heavyhaul run: --keep-split goes with --inproc (the node graph always runs the scenario's split)",
+              file=sys.stderr)
+        return EXIT_USAGE
     if args.inproc and (args.only_nodes or args.remote_nodes):
         print("heavyhaul run: --only-nodes / --remote-nodes split the graph over hosts; not with --inproc",
               file=sys.stderr)
@@ -75,7 +79,7 @@ def cmd_run(args) -> int:
     if bag.exists():
         print(f"heavyhaul run: {bag} exists already; not overwriting", file=sys.stderr)
         return EXIT_USAGE
-    if args.inproc:                        # one brake sub-model per thread: the fastest exact split here
+    if args.inproc and not args.keep_split:   # one brake sub-model per thread: the fastest exact split here
         from ros_heavyhaul.sim.inproc import fastest_split
         model = fastest_split(model, args.threads)
     mode = "in one process" if args.inproc else "through the node graph"
@@ -89,7 +93,7 @@ def cmd_run(args) -> int:
     if args.inproc:
         from ros_heavyhaul.sim.inproc import run_inproc
         try:
-            run_inproc(model, bag, quiet=args.quiet, live=live, threads=args.threads)
+            run_inproc(model, bag, quiet=args.quiet, live=live, threads=args.threads, split="scenario")
         except KeyboardInterrupt:          # the bag is closed with status "interrupted" and what was complete
             status = "interrupted: stopped by the user (Ctrl-C)"
             print(f"\nheavyhaul run: {status}", file=sys.stderr)
@@ -504,7 +508,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--bag", help="exact bag directory to write")
     r.add_argument("--inproc", action="store_true", help="run every component in this process")
     r.add_argument("--threads", type=int, metavar="N", help="--inproc: threads for the brake sub-models (default one "
-                   "per core, at most one per sub-model; the numbers do not depend on it)")
+                   "per core; the numbers do not depend on it)")
+    r.add_argument("--keep-split", action="store_true", help="--inproc: split the brake as the scenario does (as "
+                   "the node graph runs it), not one sub-model per thread (the fastest here; the same numbers)")
     r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario value")
     r.add_argument("--json", help="also write the JSON report here")
     r.add_argument("--quiet", action="store_true", help="no progress line")

@@ -101,6 +101,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
     src_m = np.empty(n)
     src_e = np.empty(n)
     work = np.empty((kern_pipe.WORK_ROWS, n + 2))
+    kern_pipe.inverses(vol, dx, work)
     # the pipe state is needed only where valves and ports act: those cells alone (kern_pipe.cell_state, as the
     # pipe step itself converts them)
     cells = np.empty(nw + relays.shape[0], dtype=np.int64)
@@ -155,7 +156,7 @@ def brake_round(n_sub, dt, t0_ns, dt_sub_ns,
             if relays[r, R_OWNED] > 0.5:
                 acc[1] += dt * q_out          # what a relay valve charges comes from a main reservoir of the ledger
         mf, mb = kern_pipe.step(m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, order, f_lo, f_hi, src_m,
-                                src_e, dt, work)
+                                src_e, dt, work, True)
         acc[2] -= mf
         acc[3] += mb
         t_ns = t0_ns + (sub + 1) * dt_sub_ns

@@ -140,15 +140,25 @@ def rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, mu, kloss, ftab, hmin,
 
 
 @njit(cache=True)
-def step(m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt, work):
+def inverses(vol, dx, work):
+    """1/vol and 1/dx into the scratch rows ``step`` reads them from (once per round: they do not change)."""
+    n = vol.size
+    for i in range(n):
+        work[8, i] = 1.0 / vol[i]
+        work[9, i] = 1.0 / dx[i]
+
+
+@njit(cache=True)
+def step(m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, order, f_lo, f_hi, src_m, src_e, dt, work,
+         inverses_ready=False):
     """One Heun (order 2) or Euler (order 1) step in place; returns the mass [kg] through faces ``f_lo``
     and ``f_hi`` during the step (towards the rear positive). Friction is applied semi-implicitly.
-    ``work`` is scratch space of shape (WORK_ROWS, n + 2), allocated once by the caller."""
+    ``work`` is scratch space of shape (WORK_ROWS, n + 2), allocated once by the caller; ``inverses_ready``: its
+    rows 8 and 9 hold 1/vol and 1/dx already (``inverses``)."""
     n = m.size
     inv_vol, inv_dx = work[8, :n], work[9, :n]
-    for i in range(n):
-        inv_vol[i] = 1.0 / vol[i]
-        inv_dx[i] = 1.0 / dx[i]
+    if not inverses_ready:
+        inverses(vol, dx, work)
     dm1, dq1, de1, fr1 = work[10, :n], work[11, :n], work[12, :n], work[13, :n]
     ff1, fb1 = rates(m, q, e, inv_vol, pvol, dx, inv_dx, area, diam, mu, kloss, ftab, hmin, wall_k, order, f_lo, f_hi, src_m, src_e,
                      dm1, dq1, de1, fr1, work)
