@@ -43,6 +43,17 @@ def _port_free(host: str, port: int) -> bool:
             return False
 
 
+def _run_option_clash(args) -> str:
+    """What is wrong with the combination of run options ('' when nothing)."""
+    if args.threads is not None and (not args.inproc or args.threads < 1):
+        return "--threads N (N >= 1) goes with --inproc"
+    if args.keep_split and not args.inproc:
+        return "--keep-split goes with --inproc (the node graph always runs the scenario's split)"
+    if args.inproc and (args.only_nodes or args.remote_nodes):
+        return "--only-nodes / --remote-nodes split the graph over hosts; not with --inproc"
+    return ""
+
+
 def cmd_run(args) -> int:
     from ros_heavyhaul.analysis.report import format_tables, report_bag
 
@@ -64,16 +75,9 @@ def cmd_run(args) -> int:
     if loaded is None:
         return EXIT_USAGE
     sc, model = loaded
-    if args.threads is not None and (not args.inproc or args.threads < 1):
-        print("heavyhaul run: --threads N (N >= 1) goes with --inproc", file=sys.stderr)
-        return EXIT_USAGE
-    if args.keep_split and not args.inproc:
-        print("heavyhaul run: --keep-split goes with --inproc (the node graph always runs the scenario's split)",
-              file=sys.stderr)
-        return EXIT_USAGE
-    if args.inproc and (args.only_nodes or args.remote_nodes):
-        print("heavyhaul run: --only-nodes / --remote-nodes split the graph over hosts; not with --inproc",
-              file=sys.stderr)
+    clash = _run_option_clash(args)
+    if clash:
+        print(f"heavyhaul run: {clash}", file=sys.stderr)
         return EXIT_USAGE
     bag = Path(args.bag) if args.bag else _default_bag(sc.name, args.out)
     if bag.exists():
