@@ -42,7 +42,8 @@ def fastest_split(model: Model, threads: int | None = None) -> Model:
     if n == model.n_submodels:
         return model
     sc = model.scenario
-    return build_model(dataclasses.replace(sc, brake=dataclasses.replace(sc.brake, submodels=n)))
+    brake = dataclasses.replace(sc.brake, submodels=n)  # type: ignore[type-var]  # (schema.section dataclasses)
+    return build_model(dataclasses.replace(sc, brake=brake))  # type: ignore[type-var]
 
 
 def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False, live: tuple[str, int] | None = None,
