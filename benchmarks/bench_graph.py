@@ -3,6 +3,8 @@
     python benchmarks/bench_graph.py                                  # validation_50kpa, 20 s, full graph
     python benchmarks/bench_graph.py --set duration_s=100             # the whole 100 s case
     python benchmarks/bench_graph.py --scenario scenarios/test_small.yaml
+    python benchmarks/bench_graph.py --exchange 20 40 100 200 [--readme]   # the exchange step traded (block
+                                                                           # graphexchange)
 
 Per node and round (from the StepDone acknowledgements the coordinator sums): CPU time of the node's
 executor thread inside the physics core, converting messages to core types and back, and publishing; wall
@@ -32,7 +34,13 @@ def main() -> int:
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--readme", action="store_true", help="write the result into README.md between its markers "
                    "(the default scenario and duration only)")
+    p.add_argument("--exchange", nargs="+", type=float, metavar="MS",
+                   help="the whole validation case through the graph at these exchange steps (window 0.5 s): wall "
+                   "time per simulated second, the halo, and what the step moves (against the smallest, in one "
+                   "process)")
     a = p.parse_args()
+    if a.exchange:
+        return exchange_table(a.exchange, a.readme)
     if a.readme and (a.set or a.scenario != p.get_default("scenario")):
         p.error("--readme writes the default case only (no --scenario or --set)")
     if a.readme:
@@ -48,6 +56,45 @@ def main() -> int:
     from readme_blocks import block_output
     with block_output("graphcost", "benchmarks/bench_graph.py --readme", a.readme, fence=True):
         table(model, s)
+    return 0
+
+
+def exchange_table(steps: list[float], readme: bool) -> int:
+    import shutil
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from readme_blocks import block_output
+    from step_accuracy import brake_run, compare
+    from ros_heavyhaul.physics.brake_submodel import halo_cells
+    rows = []
+    tmp = Path(tempfile.mkdtemp(prefix="graph_exchange_"))
+    ref = None
+    for ms in sorted(steps):
+        sets = ["duration_s=100", f"schedule.exchange_step_ms={ms:g}",
+                f"schedule.window_rounds={max(1, int(round(500 / ms)))}"]
+        model = build_model(load_scenario(ROOT / "scenarios" / "validation_50kpa.yaml", sets))
+        res = Graph(model, tmp / f"g{ms:g}", quiet=True).run()
+        if res.status != "completed":
+            print(f"{ms:g} ms: run {res.status}")
+            return 1
+        one = brake_run("validation_50kpa", 4.0, 2.0, tmp, sets[1:])
+        ref = ref or one
+        c = compare(ref, one)
+        rows.append((ms, halo_cells(2, model.timing.brake_substeps), res.stats["ms_per_round"] / ms, c))
+        print(f"  {ms:g} ms: {rows[-1][2]:.3f} s wall per simulated second", file=sys.stderr, flush=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    with block_output("graphexchange", "benchmarks/bench_graph.py --exchange " + " ".join(f"{m:g}" for m in steps)
+                      + " --readme", readme):
+        print(f"The whole validation case (100 s) through the default graph on this machine "
+              f"({__import__('os').cpu_count()} cores), windows of 0.5 s; the step's effect on the unsplit model in "
+              f"one process against {rows[0][0]:g} ms:")
+        print()
+        print("| exchange step | halo cells each side | graph wall s per simulated s | cylinder at the end, largest "
+              "difference | brake start | largest compression | largest tension |")
+        print("|---:|---:|---:|---:|---:|---:|---:|")
+        for ms, halo, w, c in rows:
+            print(f"| {ms:g} ms | {halo} | {w:.3f} | {c['bc_final_max_abs_kpa']:.1f} kPa | "
+                  f"{c['brake_start_max_abs_s'] * 1e3:.0f} ms | {c['compression_pct']:+.2f} % | "
+                  f"{c['tension_pct']:+.2f} % |")
     return 0
 
 

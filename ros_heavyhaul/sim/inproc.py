@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ros_heavyhaul.bag import codec
+from ros_heavyhaul.errors import InputError
 from ros_heavyhaul.scenario.topics import DRIVER_DECISION, brake_topic, recorded_topics
 from ros_heavyhaul.scenario.model import Model, build_model
 from ros_heavyhaul.sim.progress import Progress
@@ -54,7 +55,7 @@ def run_inproc(model: Model, bag_path: Path, *, quiet: bool = False, live: tuple
     most the scenario's, ``fastest_split``), "scenario" as the scenario splits it (as the node graph does).
     Returns the run summary."""
     if split not in ("fastest", "scenario"):
-        raise ValueError(f"split {split!r}: 'fastest' or 'scenario'")
+        raise InputError(f"split {split!r}: 'fastest' or 'scenario'")
     if split == "fastest":
         model = fastest_split(model, threads)
     tm = model.timing
