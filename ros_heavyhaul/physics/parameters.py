@@ -32,6 +32,10 @@ Calibrated values ([C]) and what they were fitted to, which makes that figure a 
 Checks (not fitted): the rig's minimum and full service fronts (224 and 217 m/s), the stability and sensitivity
 criteria [L], the two-stage emergency fill, the study's validation case (system.md §5.1), the LTD benchmark.
 Chosen to meet a criterion, not fitted to a figure: ``charge_choke_d_m`` (the 40 kPa/min stability criterion).
+The calibrations were made with 1 ms brake steps; at the default 4 ms (the implicit exhaust path and port valves)
+the rig's fronts move by +2.9 % (minimum and full service), +0.6 % (emergency) and +1.7 % (release) against a
+0.25 ms reference, which moves the two targets off their fitted values by that much; they were not refitted
+(benchmarks/step_accuracy.py, docs/results.md).
 """
 
 from __future__ import annotations
