@@ -7,7 +7,8 @@ time of each run: the evidence a change of the default numerics needs.
 - ``rig``: the measured 150-wagon rig's four fronts (minimum and full service, emergency, release) at brake steps
   against 0.25 ms (cells of the rig's own 2 m, the cells its passages were calibrated on).
 - ``ltd``: the LTD benchmark's 24 quantities (per train: the lead's largest and average speed, the largest
-  tension and compression, the means of the connections' maxima) at dynamics steps against 0.25 ms.
+  tension and compression, the means of the connections' maxima) at dynamics steps (1 ms before, 5 ms the
+  trains' default) against 0.25 ms.
 
     python benchmarks/step_accuracy.py [--parts brake rig ltd] [--steps 1 4] [--dyn-steps 1 2.5] [--readme]
 
@@ -121,7 +122,7 @@ def ltd_run(train: int, dyn_ms: float, tmp: Path) -> tuple[list[float], float]:
     shutil.rmtree(bag, ignore_errors=True)
     subprocess.run([sys.executable, "-m", "ros_heavyhaul.cli", "run", str(SC / f"ltd_benchmark_train{train}.yaml"),
                     "--inproc", "--quiet", "--bag", str(bag), "--set", f"schedule.dynamics_substep_ms={dyn_ms:g}"],
-                   check=True, cwd=ROOT)
+                   check=True, cwd=ROOT, capture_output=True)
     r = build_report(read_run(bag))
     c, lead = r["couplers"], r["lead"]
     shutil.rmtree(bag, ignore_errors=True)
@@ -154,7 +155,7 @@ def main() -> int:
     p.add_argument("--steps", nargs="+", type=float, default=[1.0, 4.0], help="brake steps [ms]")
     p.add_argument("--cells", nargs="+", type=float, default=[2.0], help="pipe cell lengths [m]")
     p.add_argument("--ref", nargs=2, type=float, default=[0.25, 0.5], metavar=("STEP_MS", "CELL_M"))
-    p.add_argument("--dyn-steps", nargs="+", type=float, default=[1.0, 2.5], help="dynamics steps [ms]")
+    p.add_argument("--dyn-steps", nargs="+", type=float, default=[1.0, 5.0], help="dynamics steps [ms]")
     p.add_argument("--dyn-ref", type=float, default=0.25)
     p.add_argument("--trains", default="1,2,3,4")
     p.add_argument("--set", action="append", default=[], help="override a scenario value in every brake run")

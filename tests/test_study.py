@@ -17,9 +17,11 @@ SHORT = ["train.formation=[{vehicle: HXD1}, {vehicle: C80, count: 13}, {vehicle:
 PLOTS = ("pressures", "coupler_maxima", "start_times", "coupler_force")
 
 
-def study(tmp_path, family, cases, *sets):
+def study(tmp_path, family, cases, *sets, inproc=False):
+    """The family's cases through the node graph, or (``inproc``) in one process each: the graph equals the
+    one-process run (test_graph.py), so one family through the graph covers the graph path of ``study``."""
     out = tmp_path / family
-    args = ["study", family, "--out", out, "--cases", ",".join(cases), "--jobs", "1"]
+    args = ["study", family, "--out", out, "--cases", ",".join(cases), "--jobs", "1", *(["--inproc"] if inproc else [])]
     for s in [*SHORT, *sets]:
         args += ["--set", s]
     proc = run_cli(*args, timeout=900)
@@ -28,7 +30,7 @@ def study(tmp_path, family, cases, *sets):
     return out, proc.stdout, reports
 
 
-def check_outputs(out, family, stdout, reports):
+def check_outputs(out, family, stdout, reports, mode="graph"):
     for name in PLOTS:
         png = out / f"{family}_{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000, png
@@ -42,7 +44,7 @@ def check_outputs(out, family, stdout, reports):
     assert f"{len(rows)} cases, {len(rows)} bags read" in page.stdout and (out / "family.html").stat().st_size > 1e6
     assert "| case |" in stdout
     for case, rep in reports.items():
-        assert rep["run"]["mode"] == "graph" and rep["run"]["status"] == "completed"
+        assert rep["run"]["mode"] == mode and rep["run"]["status"] == "completed"
         # the report recomputed from the bag alone is the one the run wrote
         again = run_cli("report", out / case, "--json", out / f"{case}.again.json", check=True)
         assert "largest compression" in again.stdout
@@ -62,22 +64,22 @@ def test_eot_delay_family(tmp_path):
 
 
 def test_reduction_family(tmp_path):
-    out, stdout, reps = study(tmp_path, "reduction", ["reduction_50kpa", "reduction_100kpa"])
+    out, stdout, reps = study(tmp_path, "reduction", ["reduction_50kpa", "reduction_100kpa"], inproc=True)
     r50, r100 = reps["reduction_50kpa"], reps["reduction_100kpa"]
     # a deeper reduction: the pipe settles 100 kPa down (a service, not an emergency), cylinders higher
     assert all(abs(p - 500.0) < 10.0 for p in r100["brake"]["wagon_bp_final_kpa"])
     assert r100["brake"]["mean_bc_final_kpa"] > r50["brake"]["mean_bc_final_kpa"] + 80.0
     assert r100["lead"]["final_speed_kmh"] < r50["lead"]["final_speed_kmh"]           # and brakes harder
-    check_outputs(out, "reduction", stdout, reps)
+    check_outputs(out, "reduction", stdout, reps, mode="inproc")
 
 
 def test_tail_charger_family(tmp_path):
     script = "commands.script=[{t_s: 0.5, handle: service, reduction_kpa: 50.0}, {t_s: 6.0, handle: release}]"
     out, stdout, reps = study(tmp_path, "tail_charger", ["tail_charger_off", "tail_charger_on"], script,
-                              "brake.charger_delay_s=0.5")
+                              "brake.charger_delay_s=0.5", inproc=True)
     off, on = (reps[c]["brake"]["wagon_release_start_s"] for c in ("tail_charger_off", "tail_charger_on"))
     assert on[-1] is not None and (off[-1] is None or on[-1] < off[-1] - 0.5)   # the tail releases earlier
-    check_outputs(out, "tail_charger", stdout, reps)
+    check_outputs(out, "tail_charger", stdout, reps, mode="inproc")
 
 
 def test_study_over_open_conditions_tabulates_the_findings_per_condition(tmp_path):
