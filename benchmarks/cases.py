@@ -70,7 +70,7 @@ def cyclic(bags: dict[str, Path], plt) -> None:
     fig.tight_layout()
     fig.savefig(DOCS / "cases_cyclic_braking.png", dpi=100)
     plt.close(fig)
-    print("![cyclic braking](docs/results/cases_cyclic_braking.png)\n")
+    print("![cyclic braking](results/cases_cyclic_braking.png)\n")     # linked from docs/scenarios.md
 
 
 def cyclic_table(bag: Path, label: str):
@@ -149,7 +149,7 @@ def formations(bags: dict[str, Path], plt) -> None:
     fig.tight_layout()
     fig.savefig(DOCS / "cases_formations.png", dpi=100)
     plt.close(fig)
-    print("\n![formations](docs/results/cases_formations.png)")
+    print("\n![formations](results/cases_formations.png)")
 
 
 def main() -> int:
