@@ -88,3 +88,25 @@ def test_error_falls_as_the_grid_is_refined():
     assert errs[0] / errs[1] > 1.9
     assert errs[1] / errs[2] > 2 ** 1.3
     assert errs[2] / errs[3] > 2 ** 1.3
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_port_cells_inflow_is_the_schemes_own_flux(order):
+    """``kern_pipe.cell_inflow`` (what a port valve's implicit step holds its cell against) re-evaluates for one
+    cell the face fluxes ``rates`` computes for all: the two must agree at every cell, the closed ends included."""
+    from ros_heavyhaul.physics import kern_pipe
+    n = 40
+    pipe = make_pipe(n, order=order)
+    src = np.zeros(n)
+    src[3], src[30] = 0.05, -0.03                       # a charge and a vent: gradients and flow both ways
+    for _ in range(60):
+        pipe.advance(1e-3, src, src * 1004.5 * T0)
+    m, q, e, vol, pvol, dx, area, diam, mu, kloss, ftab, hmin, wall_k, order_, f_lo, f_hi = pipe.kernel_args()
+    work = np.empty((kern_pipe.WORK_ROWS, n + 2))
+    dm, dq, de, fr = (np.empty(n) for _ in range(4))
+    zeros = np.zeros(n)
+    kern_pipe.rates(m, q, e, 1.0 / vol, pvol, dx, 1.0 / dx, area, diam, mu, kloss, ftab, hmin, wall_k, order_, f_lo,
+                    f_hi, zeros, zeros, dm, dq, de, fr, work)
+    assert np.abs(dm).max() > 1e-3                      # the state is far from rest
+    inflow = np.array([kern_pipe.cell_inflow(m, q, e, vol, pvol, area, order_, c) for c in range(n)])
+    np.testing.assert_allclose(inflow, dm, rtol=1e-12, atol=1e-15)
