@@ -712,7 +712,7 @@ def build_parser() -> argparse.ArgumentParser:
                     " over LO..HI (:int an integer, :log evenly in its logarithm), or KEY=V1,V2,... one of the values")
     op.add_argument("--minimize", dest="objectives", action="append", type=lambda t: ("minimize", t),
                     metavar="OUTPUT", help="a report value to minimize (couplers.largest_compression.kn, "
-                    "largest_tension_kn, stop.distance_m, ...) or arithmetic over them: max(largest_tension_kn, "
+                    "largest_tension_kn, stop.distance_m, time_to_30_kmh, ...) or arithmetic over them: max(largest_tension_kn, "
                     "largest_compression_kn); repeat for several (NSGA-II, a Pareto set)")
     op.add_argument("--maximize", dest="objectives", action="append", type=lambda t: ("maximize", t),
                     metavar="OUTPUT", help="a report value to maximize")

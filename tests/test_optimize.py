@@ -231,6 +231,27 @@ def test_a_blown_up_trial_is_recorded_with_its_reason_and_the_study_goes_on(tmp_
     assert res.returncode == 0 and "failed (their reasons: trials.parquet" in res.stdout
 
 
+def test_the_time_to_a_speed_is_an_objective_and_a_speed_never_reached_fails_the_trial(tmp_path):
+    """An emergency from 60.5..63 km/h for 3 s: the time to 60 km/h grows with the initial speed (best at the low
+    bound); a train that started too fast to fall to 60 km/h within the run has no such time, so its trial is
+    recorded as failed naming the output, and the study goes on."""
+    out = tmp_path / "speed"
+    res = run_cli("optimize", SMALL, "--set", "brake.submodels=1", "--set", "commands.script[0].handle=emergency",
+                  "--set", "commands.script[1].handle=emergency", "--set", "train.initial_speed_kmh=61",
+                  "--vary", "train.initial_speed_kmh=60.5:63", "--minimize", "time_to_60_kmh", "--trials", 10,
+                  "--jobs", 2, "--out", out, timeout=300)
+    assert res.returncode == 0, res.stderr
+    df = trials(out)
+    done, failed = df[df["state"] == "complete"], df[df["state"] == "fail"]
+    assert len(done) >= 3 and len(failed) >= 1, df[["train.initial_speed_kmh", "state"]]
+    assert failed["error"].str.contains("speeds.kmh_60.after_s has no value").all()
+    assert failed["train.initial_speed_kmh"].min() > done["train.initial_speed_kmh"].max()
+    ordered = done.sort_values("train.initial_speed_kmh")["speeds.kmh_60.after_s"].tolist()
+    assert all(a < b for a, b in zip(ordered, ordered[1:]))
+    best = done.loc[done["speeds.kmh_60.after_s"].idxmin()]
+    assert best["train.initial_speed_kmh"] < 60.5 + 0.2 * 2.5
+
+
 @pytest.mark.parametrize("args, words", [
     (["--vary", "brake.eot_dlay_s=1:2", "--minimize", "lead.distance_m"], "unknown key brake.eot_dlay_s"),
     (["--vary", "commands.script[5].t_s=1:2", "--minimize", "lead.distance_m"], "no item [5]"),

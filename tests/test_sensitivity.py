@@ -21,6 +21,7 @@ import pytest
 from conftest import HEAVYHAUL, ROOT, SCENARIOS, run_cli
 import ros_heavyhaul as hh
 from ros_heavyhaul.analysis import sensitivity as sens
+from ros_heavyhaul.analysis import speeds
 from ros_heavyhaul.analysis.report import report_bag
 from ros_heavyhaul.scenario.params import all_fields, plausible_ranges
 
@@ -163,7 +164,9 @@ def test_report_scalars_are_the_reports_own(morris_out):
                 yield f"{prefix}{k}"
     keys = {k for k in flat(rep) if not k.startswith("provenance")}
     assert keys | {"couplers.exceedances"} >= sens.REPORT_SCALARS
-    assert not (keys - sens.REPORT_SCALARS - {"run.nodes", "run.submodels"})
+    reached = {k for k in keys if speeds.is_path(k)}        # the speeds the lead reached: a family of paths
+    assert all(sens.output_path(k) == k for k in reached)
+    assert not (keys - sens.REPORT_SCALARS - reached - {"run.nodes", "run.submodels"})
 
 
 def test_scenario_values_vary_beside_the_parameters(tmp_path):

@@ -13,6 +13,7 @@ import numpy as np
 
 from ros_heavyhaul.bag.read import RunData, read_run
 from ros_heavyhaul.analysis.holding import uncommanded_releases
+from ros_heavyhaul.analysis.speeds import STOPPED_KMH, speeds_section
 from ros_heavyhaul.bag.runmeta import RunMeta
 from ros_heavyhaul.physics.commands import Handle
 from ros_heavyhaul.scenario.params import differences
@@ -199,7 +200,6 @@ def slide_section(data: RunData) -> dict:
             "longest_s": _num(t.max()) if slid else None}
 
 
-STOPPED_KMH = 0.1      # [A] the lead counts as stopped below this speed (the brakes fade to rest below 0.18 km/h)
 
 
 def stop_section(data: RunData) -> dict:
@@ -272,6 +272,7 @@ class Report:
     provenance: dict[str, Any]
     run: dict[str, Any]
     pacing: dict[str, Any] | None = None
+    speeds: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -306,6 +307,7 @@ def build_report(data: RunData) -> Report:
         "slide": slide_section(data),
         "provenance": provenance_section(meta),
         "pacing": pacing_section(data),
+        "speeds": speeds_section(data, command_times(data)[0]),
         "run": {"mode": meta.mode, "nodes": meta.nodes, "exchange_step_ms": meta.exchange_step_ms,
                 "wall_s": _num(meta.wall_s), "realtime_factor": _num(meta.realtime_factor),
                 "status": meta.status, "submodels": meta.submodels,

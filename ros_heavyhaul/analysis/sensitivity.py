@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ros_heavyhaul.errors import SensitivityError
+from ros_heavyhaul.analysis import speeds
 from ros_heavyhaul.analysis.report import Report
 from ros_heavyhaul.analysis.sweep import Case, run_sweep
 from ros_heavyhaul.scenario.params import all_fields, plausible_ranges
@@ -66,6 +67,7 @@ REPORT_SCALARS = frozenset({
     "stop.from_s", "stop.time_s", "stop.distance_m",
     "pacing.rate", "pacing.rounds", "pacing.lag_p50_ms", "pacing.lag_p99_ms", "pacing.lag_max_ms",
     "pacing.late_rounds",
+    "speeds.from_s", "speeds.initial_kmh",
     "energy.traction_work_mj", "energy.air_brake_mj", "energy.electric_brake_mj", "energy.draft_gears_mj",
     "energy.resistance_mj",
     "slide.longest_s",
@@ -112,12 +114,15 @@ def output_path(name: str, option: str = "--outputs") -> str:
     of an unknown one calls it."""
     if name in ALIASES:
         return ALIASES[name]
-    if name in REPORT_SCALARS:
+    if name in REPORT_SCALARS or speeds.is_path(name):
         return name
+    if (path := speeds.alias_path(name)) is not None:
+        return path
     import difflib
     close = difflib.get_close_matches(name, [*ALIASES, *REPORT_SCALARS], n=3)
     raise SensitivityError(f"{option} {name}: not a report value ({'did you mean ' + ' or '.join(close) + '? ' if close else ''}"
-                           f"names: {', '.join(ALIASES)}; or a dotted report path such as lead.final_speed_kmh)")
+                           f"names: {', '.join(ALIASES)}, time_to_N_kmh, distance_to_N_kmh; or a dotted report path such as "
+                           "lead.final_speed_kmh or speeds.kmh_30.after_s)")
 
 
 def report_value(report: Report | dict, path: str):
