@@ -119,3 +119,46 @@ def test_full_service_and_emergency_hold_the_study_equipments_reservoir_only_bal
     assert np.abs(ar[t > 110.0] - bc[t > 110.0]).max() < 3e3           # reservoir and cylinder equalized
     assert 0.0 < service - balance < 8e3
     assert emergency == pytest.approx(balance, abs=2e3)
+
+
+def _bisected(p_abs, vol_m3, stroke_m, v_min, v_max, v):
+    """The balance by plain bisection to the last bit, as a reference."""
+    lo0, hi0 = kern_valve._band(p_abs, v)
+    out = stroke_m < lo0
+    a, b = stroke_m, max(lo0 if out else hi0, 0.0)
+    for _ in range(200):
+        m = 0.5 * (a + b)
+        if (kern_valve._balance_gap(m, p_abs, vol_m3, v_min, v_max, out, v) > 0.0) == out:
+            a = m
+        else:
+            b = m
+    return min(max(kern_valve.bc_volume_m3(v, max(0.5 * (a + b), 0.0)), v_min), v_max)
+
+
+def test_the_piston_balance_holds_the_moved_air_at_the_bands_edge():
+    """Over 400 states out of the friction band (filling past it, exhausting below it, at the step's volume
+    limits): the travel found moves the air isentropically to a pressure whose band's edge is that travel
+    (within BALANCE_TOL_M), the same volume as a bisection to the last bit (1e-9 relative), and a state inside
+    the band keeps its volume."""
+    v = _record()
+    rng = np.random.default_rng(3)
+    atm, G = v["pressure_abs_pa"], kern_valve.G
+    moved = 0
+    for _ in range(400):
+        stroke = rng.uniform(0.0, 1.1 * VP.bc_stroke_m)
+        vol = kern_valve.bc_volume_m3(v, stroke)
+        p = atm + rng.uniform(0.0, 450e3)
+        ratio = 1.0 + rng.choice([0.002, 0.05])
+        v_min, v_max = vol / ratio, vol * ratio
+        new = kern_valve.bc_piston_balance(p, vol, stroke, v_min, v_max, v)
+        lo0, hi0 = kern_valve._band(p, v)
+        if lo0 <= stroke <= hi0 or (stroke <= 0.0 and lo0 <= 0.0):
+            assert new == vol
+            continue
+        moved += 1
+        assert new == pytest.approx(_bisected(p, vol, stroke, v_min, v_max, v), rel=1e-9)
+        if v_min < new < v_max and new > kern_valve.bc_volume_m3(v, 0.0):     # not held by a limit or the stop
+            s = (new - kern_valve.bc_volume_m3(v, 0.0)) / v["bc_area_m2"]
+            lo, hi = kern_valve._band(p * (vol / new) ** G, v)
+            assert (lo if stroke < lo0 else hi) == pytest.approx(s, abs=10 * kern_valve.BALANCE_TOL_M)
+    assert moved > 100

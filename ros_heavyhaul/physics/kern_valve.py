@@ -132,6 +132,10 @@ def bc_travel(f, v):
     return v.bc_stroke_m + (f - k * v.bc_stroke_m) * c / (1.0 + k * c)
 
 
+BALANCE_TOL_M = 1e-12      # the piston balance's tolerance on travel (numerics, not physics: 1e-11 of a stroke)
+BALANCE_MAX_ITER = 60
+
+
 @njit(cache=True)
 def _band(p_abs, v):
     """The cylinder piston's friction band of travel [m] at an absolute pressure: (lo, hi), the travels where
@@ -148,26 +152,40 @@ def bc_piston_balance(p_abs, vol_m3, stroke_m, v_min_m3, v_max_m3, v):
     (the air expanded or compressed isentropically, p V^gamma constant), never beyond the step's volume limits
     ``v_min_m3``..``v_max_m3`` nor below the release stop. Taking the band at the pressure before the move
     overshoots: an outstroke to the balance of the unexpanded air leaves the expanded air well below it (a 35
-    kPa cylinder fell to 13 kPa as the piston left its stop). Bisection on the travel: the band's edge falls as
-    the piston moves out and rises as it moves in, so the balance is bracketed by the start and the unexpanded
-    target."""
+    kPa cylinder fell to 13 kPa as the piston left its stop). The band's edge falls as the piston moves out and
+    rises as it moves in, so the balance is bracketed by the start and the unexpanded target; it is found there by
+    regula falsi with the Illinois modification (superlinear, a few evaluations where bisection took 40), to
+    ``BALANCE_TOL_M`` of travel."""
     lo0, hi0 = _band(p_abs, v)
     if lo0 <= stroke_m <= hi0 or (stroke_m <= 0.0 and lo0 <= 0.0):
         return vol_m3
     out = stroke_m < lo0
     a, b = stroke_m, max(lo0 if out else hi0, 0.0)
-    for _ in range(40):
-        m = 0.5 * (a + b)
-        vm = min(max(bc_volume_m3(v, m), v_min_m3), v_max_m3)
-        pm = p_abs * (vol_m3 / vm) ** G
-        lo, hi = _band(pm, v)
-        edge = lo if out else hi
-        if (edge > m) == out:
-            a = m
-        else:
-            b = m
-    s = max(0.5 * (a + b), 0.0)
+    fa = _balance_gap(a, p_abs, vol_m3, v_min_m3, v_max_m3, out, v)
+    fb = _balance_gap(b, p_abs, vol_m3, v_min_m3, v_max_m3, out, v)
+    s = b
+    if fa * fb < 0.0:
+        for _ in range(BALANCE_MAX_ITER):
+            s = b - fb * (b - a) / (fb - fa)
+            fs = _balance_gap(s, p_abs, vol_m3, v_min_m3, v_max_m3, out, v)
+            if abs(fs) < BALANCE_TOL_M:
+                break
+            if fs * fb < 0.0:          # the root between b and s: a takes b's place
+                a, fa = b, fb
+            else:                      # the same end kept again: halve its value (Illinois)
+                fa *= 0.5
+            b, fb = s, fs
+    s = max(s, 0.0)
     return min(max(bc_volume_m3(v, s), v_min_m3), v_max_m3)
+
+
+@njit(cache=True, inline="always")
+def _balance_gap(m, p_abs, vol_m3, v_min_m3, v_max_m3, out, v):
+    """How far the band's edge lies beyond a travel ``m`` [m] at the pressure the move to it leaves (positive:
+    the piston would move further out when ``out``, further in otherwise, as the sign of the edge less m)."""
+    vm = min(max(bc_volume_m3(v, m), v_min_m3), v_max_m3)
+    lo, hi = _band(p_abs * (vol_m3 / vm) ** G, v)
+    return (lo if out else hi) - m
 
 
 @njit(cache=True, inline="always")
