@@ -50,8 +50,8 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as d:
         res = Graph(model, Path(d) / "bag", quiet=True).run()
     s = res.stats
-    if res.status != "completed":
-        print(f"run {res.status}")
+    if not res.status.completed:
+        print(f"run {res.status.text}")
         return 1
     from readme_blocks import block_output
     with block_output("graphcost", "benchmarks/bench_graph.py --readme", a.readme, fence=True):
@@ -73,8 +73,8 @@ def exchange_table(steps: list[float], readme: bool) -> int:
                 f"schedule.window_rounds={max(1, int(round(500 / ms)))}"]
         model = build_model(load_scenario(ROOT / "scenarios" / "validation_50kpa.yaml", sets))
         res = Graph(model, tmp / f"g{ms:g}", quiet=True).run()
-        if res.status != "completed":
-            print(f"{ms:g} ms: run {res.status}")
+        if not res.status.completed:
+            print(f"{ms:g} ms: run {res.status.text}")
             return 1
         one = brake_run("validation_50kpa", 4.0, 2.0, tmp, sets[1:])
         ref = ref or one
