@@ -205,6 +205,42 @@ def test_two_local_workers_a_dask_cluster_and_two_processes_give_valid_studies(t
     assert [ln for ln in second.stderr.splitlines() if ln.startswith("trial ")], "the second process ran no trial"
 
 
+def test_a_trial_between_its_ask_and_its_workers_name_is_not_taken_for_a_dead_workers(tmp_path):
+    """The race the shared study once lost (a trial run by both processes): a worker asks a trial and, before it
+    writes its name into it, another looks for trials left by dead workers. The claim lock makes the other wait
+    until the name is there, so it takes nothing over; a trial whose worker really is gone is still taken."""
+    import threading
+
+    import optuna
+
+    from ros_heavyhaul.analysis.optimize import Worker, _take_over, storage
+    optuna.logging.set_verbosity(optuna.logging.ERROR)
+    study = optuna.create_study(storage=storage(tmp_path), study_name="s")
+    dists = {"x": optuna.distributions.FloatDistribution(0, 1)}
+    a, b = Worker(tmp_path), Worker(tmp_path, "-other")     # two workers of one process: their names differ
+    taken: list[int] = []
+
+    def look() -> None:
+        with b.claiming():
+            taken.extend(_take_over(study, b))
+    other = threading.Thread(target=look)
+    with a.claiming():
+        t = study.ask(dists)
+        other.start()
+        other.join(timeout=0.5)
+        assert other.is_alive(), "the other worker looked while the trial had no worker's name"
+        t.set_user_attr("worker", a.id)
+    other.join(timeout=30)
+    assert not other.is_alive() and taken == []
+    # a trial named for a worker whose lock is free (gone) is taken over
+    gone = study.ask(dists)
+    gone.set_user_attr("worker", "nobody-1")
+    with b.claiming():
+        assert _take_over(study, b) == [gone.number]
+    a.close()
+    b.close()
+
+
 def test_several_objectives_give_a_pareto_set_and_a_scenario_each(tmp_path):
     out = tmp_path / "pareto"
     res = optimize(out, *SPEED, "--minimize", "lead.distance_m", "--maximize", "lead.final_speed_kmh", trials=8,

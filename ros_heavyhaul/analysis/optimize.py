@@ -9,7 +9,8 @@ the study's seed and the trial's number, from the trials before it, ``batch`` tr
 batch see the ones asked before them as running); so the same seed and batch give the same trials, however the
 study was stopped and resumed. A trial left running by a process that is gone (killed: its lock in
 ``OUT/workers/`` is free) is taken over by the next process and its case run again (or read, when it ended);
-no finished trial runs twice.
+no finished trial runs twice. A process takes over and asks trials under the study's claim lock
+(``OUT/workers/claim.lock``), so no other sees a trial before its worker is named in it.
 
 The first trial is the scenario's own handling when every varied value of the scenario lies in its range: the
 gain of the best trial is told against it.
@@ -29,12 +30,13 @@ Layout of ``OUT`` (beside the sweep's ``cases/``)::
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import os
 import socket
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -192,16 +194,28 @@ class Worker:
     """This process as one of the study's workers: a lock held in ``OUT/workers/`` while it lives, named in the
     trials it runs, so that another process can tell a trial left by a dead one from one still running."""
 
-    def __init__(self, out: Path):
+    def __init__(self, out: Path, suffix: str = ""):
         self.dir = out / "workers"
         self.dir.mkdir(parents=True, exist_ok=True)
-        self.id = f"{socket.gethostname()}-{os.getpid()}"
+        self.id = f"{socket.gethostname()}-{os.getpid()}{suffix}"        # a suffix: several in one process
         self._fd = open(self.dir / f"{self.id}.lock", "w")      # noqa: SIM115 -- open while the worker lives
         fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
 
     def close(self) -> None:
         (self.dir / f"{self.id}.lock").unlink(missing_ok=True)
         self._fd.close()
+
+    @contextlib.contextmanager
+    def claiming(self) -> Iterator[None]:
+        """Held while this worker takes over trials and asks new ones: the study's lock ``OUT/workers/claim.lock``,
+        so that no other process sees a trial between its ask and its worker's name (it would take it for a dead
+        worker's and run it too) and no two take over the same trial. The OS frees it if the process dies."""
+        with open(self.dir / "claim.lock", "w") as fd:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(fd, fcntl.LOCK_UN)
 
     def alive(self, other: str | None) -> bool:
         """Whether the worker ``other`` still holds its lock."""
@@ -260,15 +274,16 @@ def run_study(problem: Problem, out: Path, settings: Settings, trials: int, runn
     dists = {v.key: v.distribution() for v in problem.space}
     try:
         while True:
-            mine = _take_over(study, me)
-            for n in mine:
-                _complete_params(study, problem, settings, dists, n)
-            present = len(study.get_trials(deepcopy=False))
-            for _ in range(max(0, min(settings.batch - len(mine), trials - present))):
-                study.sampler = sampler(problem, settings, len(study.get_trials(deepcopy=False)))
-                t = study.ask(dists)
-                t.set_user_attr("worker", me.id)
-                mine.append(t.number)
+            with me.claiming():
+                mine = _take_over(study, me)
+                for n in mine:
+                    _complete_params(study, problem, settings, dists, n)
+                present = len(study.get_trials(deepcopy=False))
+                for _ in range(max(0, min(settings.batch - len(mine), trials - present))):
+                    study.sampler = sampler(problem, settings, len(study.get_trials(deepcopy=False)))
+                    t = study.ask(dists)
+                    t.set_user_attr("worker", me.id)
+                    mine.append(t.number)
             if not mine:
                 break
             by_number = {t.number: t for t in study.get_trials(deepcopy=False)}
