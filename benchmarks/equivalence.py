@@ -8,7 +8,7 @@ so a graph run gives the same numbers; tests/test_graph.py checks that): with th
 and with ``brake.submodels=1`` (the unsplit reference at the same exchange step). It prints the largest
 brake-cylinder pressure difference over every wagon and recorded time (10 Hz) and in the per-wagon maxima,
 the largest difference in brake start time, and the relative difference of the largest tensile and
-compressive coupler forces, against the issue's limits (2 kPa, 0.05 s, 2 %). A second table compares the
+compressive coupler forces, against the equivalence limits (2 kPa, 0.05 s, 2 %). A second table compares the
 unsplit model at each exchange step with the unsplit model at the smallest one: what the exchange step
 itself changes (the locomotive and EOT valve settings, the traction and electric-brake demands and the
 command times move in exchange steps; the brake pipe and valves and the dynamics integrate at the scenario's

@@ -4,7 +4,6 @@ Its printed tables are ``report_tables``, its plots ``report_plots``."""
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -13,18 +12,11 @@ import numpy as np
 
 from ros_heavyhaul.bag.read import RunData, read_run
 from ros_heavyhaul.analysis.holding import uncommanded_releases
+from ros_heavyhaul.analysis.json_numbers import json_number as _num
 from ros_heavyhaul.analysis.speeds import STOPPED_KMH, speeds_section
 from ros_heavyhaul.bag.runmeta import RunMeta
 from ros_heavyhaul.physics.commands import Handle
 from ros_heavyhaul.scenario.params import differences
-
-
-def _num(x):
-    """JSON number or null."""
-    if x is None:
-        return None
-    x = float(x)
-    return None if math.isnan(x) or math.isinf(x) else x
 
 
 def _times_from(ns: np.ndarray, origin_ns: int | None) -> list:

@@ -16,11 +16,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ros_heavyhaul.analysis.json_numbers import json_number as num
+
 if TYPE_CHECKING:
     from ros_heavyhaul.bag.read import RunData
 
 STOPPED_KMH = 0.1      # [A] the lead counts as stopped below this speed (the brakes fade to rest below 0.18 km/h)
-FIELDS = ("t_s", "after_s", "distance_m")
 # a report path into this section, and the short names for its after_s and distance_m
 PATH = re.compile(r"speeds\.kmh_(\d{1,3})\.(t_s|after_s|distance_m)")
 ALIAS = re.compile(r"(time|distance)_to_(\d{1,3})_kmh")
@@ -39,10 +40,6 @@ def is_path(name: str) -> bool:
     return m is not None and m.group(1) == str(int(m.group(1)))        # kmh_30, not kmh_030
 
 
-def num(x: float) -> float | None:
-    return None if not math.isfinite(x) else float(x)
-
-
 def speeds_section(data: RunData, app_ns: int | None) -> dict:
     """``from_s`` (the origin: ``app_ns``, the application command, or the first sample without one),
     ``initial_kmh`` (the lead's speed there) and per whole km/h reached ``kmh_N``: ``t_s`` (simulation time),
@@ -50,11 +47,10 @@ def speeds_section(data: RunData, app_ns: int | None) -> dict:
     out: dict = {"from_s": None, "initial_kmh": None}
     if data.train_t_ns.size < 2:
         return out
-    app = app_ns
     t = data.train_t_ns * 1e-9
     v_kmh = data.speed_m_s[:, 0] * 3.6
     x = data.position_m[:, 0]
-    t0 = app * 1e-9 if app is not None else float(t[0])
+    t0 = app_ns * 1e-9 if app_ns is not None else float(t[0])
     if t0 > t[-1]:
         return out
     t0 = max(t0, float(t[0]))

@@ -16,7 +16,7 @@ from ros_heavyhaul.graph.controls import DriverControls, Outcome, describe, keys
 from ros_heavyhaul.physics.commands import Command
 from ros_heavyhaul.scenario.wiring import COMMAND_IN_FORCE, PACE
 
-REFRESH_HZ = 10.0            # the screen is redrawn this often from the newest state (at least 5 Hz, the issue's)
+REFRESH_HZ = 10.0            # the screen is redrawn this often from the newest state (at least 5 Hz: faster than a driver reads a gauge)
 
 
 @dataclass
