@@ -67,13 +67,17 @@ class LocoBrakeValves:
         self.er_pa = np.full(n, set_pressure_pa)        # gauge
         self.trac = np.zeros(n)
         self.eb = np.zeros(n)
+        # Cd x area of the ports, computed once (a round asks for them for every locomotive)
+        self._vent_m2 = self.cd * area_of(lp.emergency_vent_d_m)
+        self._charge_m2 = self.cd * area_of(lp.relay_charge_d_m)
+        self._exhaust_m2 = self.cd * area_of(lp.relay_exhaust_d_m)
+        self._er_feed_m2 = self.cd * area_of(lp.er_charge_d_m)
 
     def _er_charge_rate_pa_s(self, er_gauge_pa: float) -> float:
         """Rate at which the equalizing reservoir charges through its feed from the main reservoir (isothermal)."""
         lp = self.lp
         atm, t_k = self.ambient.pressure_abs_pa, self.ambient.temperature_k
-        mass_flow = orifice(lp.main_reservoir_gauge_pa + atm, t_k, er_gauge_pa + atm, t_k,
-                            self.cd * area_of(lp.er_charge_d_m), self.lin)
+        mass_flow = orifice(lp.main_reservoir_gauge_pa + atm, t_k, er_gauge_pa + atm, t_k, self._er_feed_m2, self.lin)
         return max(mass_flow, 0.0) * R_AIR_J_KGK * t_k / lp.equalizing_reservoir_m3
 
     def _reduction(self, cmd: Command) -> float:
@@ -95,8 +99,8 @@ class LocoBrakeValves:
             cmd = line.at(t_ns)
             handles.append(int(cmd.handle))
             er = self.er_pa[i]
-            if cmd.handle == Handle.RELEASE:
-                er = min(self.set_pa, er + self._er_charge_rate_pa_s(er) * dt_s)
+            if cmd.handle == Handle.RELEASE:     # charged up to the set pressure (there, nothing to compute)
+                er = min(self.set_pa, er + self._er_charge_rate_pa_s(er) * dt_s) if er < self.set_pa else self.set_pa
             elif cmd.handle == Handle.SERVICE:
                 target = self.set_pa - self._reduction(cmd)
                 er = max(target, er - lp.service_rate_pa_s * dt_s) if er > target else er
@@ -104,15 +108,15 @@ class LocoBrakeValves:
                 er = 0.0
             self.er_pa[i] = er
             if cmd.handle == Handle.EMERGENCY:
-                vent[i] = self.cd * area_of(lp.emergency_vent_d_m)
+                vent[i] = self._vent_m2
             elif cmd.handle == Handle.RELEASE or (lp.maintain_pipe_in_hold and cmd.handle in (Handle.LAP, Handle.SERVICE)
                                                   and er <= self.set_pa - self._reduction(cmd)):
-                charge[i] = self.cd * area_of(lp.relay_charge_d_m)
-            exhaust[i] = self.cd * area_of(lp.relay_exhaust_d_m)
+                charge[i] = self._charge_m2
+            exhaust[i] = self._exhaust_m2
             # traction / electric brake demands follow the command at a limited rate (notch lag)
-            step = self.demand_rate * dt_s
-            self.trac[i] += np.clip(cmd.traction_demand - self.trac[i], -step, step)
-            self.eb[i] += np.clip(cmd.electric_brake_demand - self.eb[i], -step, step)
+            step = self.demand_rate * dt_s     # min/max of Python floats: np.clip's value, at a tenth of its cost
+            self.trac[i] += min(max(cmd.traction_demand - float(self.trac[i]), -step), step)
+            self.eb[i] += min(max(cmd.electric_brake_demand - float(self.eb[i]), -step), step)
             if self.cut_eb and cmd.handle == Handle.EMERGENCY:
                 self.eb[i] = 0.0
         return LocoValveOutput(
